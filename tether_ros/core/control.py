@@ -1,0 +1,215 @@
+"""Control laws as pure functions, and the mode logic that combines them (shared by node and headless runner).
+
+Modes (physics.md section 5 gives the actuators):
+
+- ``constant``: open loop, the scenario's torque and axial force, as in the papers.
+- ``spin_rate``: a PI loop on the inertial spin rate (or a tip speed turned into one), within ``tau_max``
+  and ``P_max``; the integrator is clamped while the output saturates, so it does not wind up.
+- ``axial_reset``: brings the facility to the centre of mass and holds it there. The facility and the rest
+  of the body form a two-body pair along the tether; in the frame spinning with it the separation ``x``
+  obeys ``mu_r (x'' - phidot^2 x) = F_z`` (a bead on a spinning rod). The law cancels the centrifugal term and
+  places the poles at a chosen natural frequency and damping, saturated at ``F_max``. With saturation it
+  slides towards the target without overshoot, so it never reaches an end stop beyond the target. No law can
+recover an offset whose centrifugal pull exceeds the drive, ``mu_r phidot^2 |x| > F_max``: reset before
+spinning up (the S6 cases lose their payload at t = 0, at orbital spin rate).
+
+Motor torque from ``spin_rate`` replaces the constant torque; axial force from ``axial_reset`` replaces the
+constant force. Limits are applied last, so no command ever exceeds them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+END_STOP_MARGIN = 0.95
+"""The axial target is kept within this fraction of ``z_max``, so the hold point is never at a stop."""
+
+
+class ControlError(ValueError):
+    """A controller configured with values it cannot use; the message names the parameter."""
+
+
+@dataclass(frozen=True)
+class ActuatorLimits:
+    tau_max: float = math.inf
+    """N m, largest motor torque magnitude."""
+    power_max: float | None = None
+    """W, largest motor power magnitude ``|tau * motor_rate|``; None for no power limit."""
+    force_max: float = math.inf
+    """N, largest axial drive force magnitude."""
+    z_max: float | None = None
+    """m, end stops of the axial drive; None when the axial drive has no stops."""
+
+    def __post_init__(self) -> None:
+        for name in ("tau_max", "force_max"):
+            if not getattr(self, name) > 0.0:
+                raise ControlError(f"{name} must be positive, got {getattr(self, name)}")
+        for name in ("power_max", "z_max"):
+            value = getattr(self, name)
+            if value is not None and not (value > 0.0 and math.isfinite(value)):
+                raise ControlError(f"{name} must be positive and finite, got {value}")
+
+
+@dataclass(frozen=True)
+class ControlInputs:
+    """What the controller measures at the start of a step (a subset of the state message)."""
+
+    spin_rate: float
+    """rad/s, inertial spin rate of the tether."""
+    motor_rate: float
+    """rad/s, rotor rate relative to the stator: the rate whose product with the torque is motor power."""
+    spin_inertia: float
+    """kg m^2, moment of inertia of the spinning body about the facility."""
+    z: float
+    """m, facility position along the tether."""
+    z_dot: float
+    """m/s."""
+    facility_mass: float
+    """kg, mass riding the axial drive (facility, and outrigger if any)."""
+    carried_mass: float
+    """kg, mass carried by the tether: the tether itself and both end bodies."""
+    carried_first_moment: float
+    """kg m, first mass moment of the carried mass about the tether midpoint (``sum m_k u_k``)."""
+    tip_radius: float
+    """m, distance from the facility to the end whose speed the tip-speed target refers to."""
+
+
+@dataclass(frozen=True)
+class SpinRateGains:
+    target_spin_rate: float | None = None
+    target_tip_speed: float | None = None
+    bandwidth: float = 0.01
+
+    def target(self, inputs: ControlInputs) -> float:
+        if self.target_spin_rate is not None:
+            return self.target_spin_rate
+        if self.target_tip_speed is None:
+            raise ControlError("spin_rate needs target_spin_rate or target_tip_speed")
+        return self.target_tip_speed / inputs.tip_radius
+
+
+@dataclass(frozen=True)
+class AxialResetGains:
+    natural_frequency: float = 0.05
+    damping_ratio: float = 1.0
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    modes: tuple[str, ...] = ("constant",)
+    motor_torque: float = 0.0
+    axial_force: float = 0.0
+    spin_rate: SpinRateGains | None = None
+    axial_reset: AxialResetGains = field(default_factory=AxialResetGains)
+    on_event: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    limits: ActuatorLimits = field(default_factory=ActuatorLimits)
+
+    def __post_init__(self) -> None:
+        known = {"constant", "spin_rate", "axial_reset"}
+        for modes in (self.modes, *self.on_event.values()):
+            for mode in modes:
+                if mode not in known:
+                    raise ControlError(f"modes: unknown mode {mode!r}; known: {sorted(known)}")
+            if "spin_rate" in modes and self.spin_rate is None:
+                raise ControlError("spin_rate: mode spin_rate needs its gains")
+
+
+@dataclass(frozen=True)
+class Command:
+    motor_torque: float
+    axial_force: float
+    mode: str
+
+
+def limit_torque(torque: float, limits: ActuatorLimits, motor_rate: float) -> float:
+    """Clamp a torque to ``tau_max`` and to the power limit at the present rotor rate."""
+    bound = limits.tau_max
+    if limits.power_max is not None and motor_rate != 0.0:
+        bound = min(bound, limits.power_max / abs(motor_rate))
+    return max(-bound, min(bound, torque))
+
+
+def limit_force(force: float, limits: ActuatorLimits) -> float:
+    return max(-limits.force_max, min(limits.force_max, force))
+
+
+def spin_rate_torque(
+    inputs: ControlInputs, gains: SpinRateGains, integral: float, dt: float, limits: ActuatorLimits
+) -> tuple[float, float]:
+    """PI torque on the spin-rate error and the updated error integral (rad).
+
+    The plant is ``I phi'' = tau + disturbances``; the gains place a double pole at ``bandwidth``. The
+    integral is frozen while the torque saturates in the direction the error pushes (clamping anti-windup).
+    """
+    error = gains.target(inputs) - inputs.spin_rate
+    omega = gains.bandwidth
+    proportional = inputs.spin_inertia * 2.0 * omega * error
+    candidate_integral = integral + error * dt
+    unlimited = proportional + inputs.spin_inertia * omega**2 * candidate_integral
+    torque = limit_torque(unlimited, limits, inputs.motor_rate)
+    saturated = torque != unlimited
+    if saturated and error * unlimited > 0.0:
+        candidate_integral = integral
+        torque = limit_torque(
+            proportional + inputs.spin_inertia * omega**2 * integral, limits, inputs.motor_rate
+        )
+    return torque, candidate_integral
+
+
+def axial_reset_target_z(inputs: ControlInputs, limits: ActuatorLimits) -> float:
+    """m, facility position that puts it on the centre of mass (``S1 = 0``), kept clear of the end stops."""
+    target = inputs.carried_first_moment / inputs.carried_mass
+    if limits.z_max is not None:
+        bound = END_STOP_MARGIN * limits.z_max
+        target = max(-bound, min(bound, target))
+    return target
+
+
+def axial_reset_force(inputs: ControlInputs, gains: AxialResetGains, limits: ActuatorLimits) -> float:
+    """N, axial drive force that returns the facility to the centre of mass (see the module docstring)."""
+    total = inputs.facility_mass + inputs.carried_mass
+    reduced_mass = inputs.facility_mass * inputs.carried_mass / total
+    separation = inputs.z - axial_reset_target_z(inputs, limits)
+    omega = gains.natural_frequency
+    acceleration = (
+        -(inputs.spin_rate**2) * separation
+        - 2.0 * gains.damping_ratio * omega * inputs.z_dot
+        - omega**2 * separation
+    )
+    return limit_force(reduced_mass * acceleration, limits)
+
+
+@dataclass
+class Controller:
+    """The mode logic: holds the active modes and the spin loop's integral between steps."""
+
+    config: ControllerConfig
+    modes: tuple[str, ...] = ()
+    spin_integral: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not self.modes:
+            self.modes = self.config.modes
+
+    def on_event(self, kind: str) -> None:
+        """Switch modes when an event report of this kind arrives (if the scenario asks for it)."""
+        if kind in self.config.on_event:
+            self.modes = self.config.on_event[kind]
+            self.spin_integral = 0.0
+
+    def command(self, inputs: ControlInputs, dt: float) -> Command:
+        config = self.config
+        limits = config.limits
+        torque = config.motor_torque
+        force = config.axial_force
+        if "spin_rate" in self.modes:
+            assert config.spin_rate is not None  # checked in ControllerConfig
+            torque, self.spin_integral = spin_rate_torque(inputs, config.spin_rate, self.spin_integral, dt, limits)
+        if "axial_reset" in self.modes:
+            force = axial_reset_force(inputs, config.axial_reset, limits)
+        return Command(
+            motor_torque=limit_torque(torque, limits, inputs.motor_rate),
+            axial_force=limit_force(force, limits),
+            mode="+".join(self.modes),
+        )
