@@ -60,19 +60,13 @@ class Facility(_Section):
 
 
 class Taper(_Section):
-    """Constant-stress taper of Sun et al.: sized for the end body's mass at a design tip speed."""
+    """Constant-stress taper of Sun et al.: each sub-span sized for its end body at a design tip speed."""
 
     strength: Positive
-    design_tip_speed: Positive | None = None
-    speed_factor: Positive | None = None
-    """With ``speed_factor``, the design tip speed is this factor times Sun et al.'s capture speed V."""
-    moon_orbit_radius: Positive = 3.844e8
-
-    @model_validator(mode="after")
-    def _one_speed(self) -> Taper:
-        if (self.design_tip_speed is None) == (self.speed_factor is None):
-            raise ValueError("give exactly one of design_tip_speed and speed_factor")
-        return self
+    design_tip_speed: Positive
+    """m/s; Sun et al. take 1.08 times the capture speed of the tip relative to the facility."""
+    design_tip_mass: Positive
+    """kg, the end body (payload plus capture equipment) each sub-span is sized to carry."""
 
 
 class Tether(_Section):

@@ -1,0 +1,36 @@
+# S1 (002): hanging symmetric tether on a circular orbit, no torque
+name: s1_hanging
+description: "S1 (002): hanging symmetric tether on a circular orbit, no torque"
+duration: 7500.0             # s
+control_step: 5.0            # s
+earth:
+  mu: 3.9877848e14            # m^3/s^2, the papers' value
+facility:
+  mass: 5000.0                # kg, M_m
+  radius: 0.5                 # m, r_m
+tether:
+  half_length: 50000.0        # m, l
+  material_density: 970.0     # kg/m^3, rho
+  cross_section_area: 62.83e-6  # m^2, A (3047.6 kg per sub-span)
+ends:
+  end1: {equipment_mass: 0.0, payload_mass: 1000.0, radius: 0.5}
+  end2: {equipment_mass: 0.0, payload_mass: 1000.0, radius: 0.5}
+gravity_elements: 3
+initial_state:
+  coordinates:                # the papers' form; theta_dot = sqrt(mu / r^3)
+    r: 6870000.0
+    theta: 0.0
+    r_dot: 0.0
+    theta_dot: 0.001108997970147477
+    psi: 0.0
+    psi_dot: 0.0
+actuators:
+  motor_reaction: lvlh      # the papers' form: the motor's reaction goes into the orbit
+controller:
+  modes: [constant]
+  motor_torque: 0.0         # N m
+  axial_force: 0.0
+integrator:
+  method: DOP853
+  rtol: 1.0e-10
+  atol: 1.0e-9
