@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from . import topics as topic_names
 from .metadata import SCENARIO_KEY, SCENARIO_NAME_KEY, BagMetadata
 from .qos import CLOCK_PROFILE, DEFAULT_PROFILE, LATCHED_PROFILE, QosProfile
 from .types import new_message, serialize
@@ -24,14 +25,14 @@ FRAME_ID = "eci"
 
 #: topic -> (type, offered QoS) of everything the dynamics, capture-event and controller nodes publish.
 TOPICS: dict[str, tuple[str, QosProfile]] = {
-    "/clock": ("rosgraph_msgs/msg/Clock", CLOCK_PROFILE),
-    "/tether/state": ("tether_msgs/msg/TetherState", DEFAULT_PROFILE),
-    "/tether/orbit": ("tether_msgs/msg/OrbitElements", DEFAULT_PROFILE),
-    "/tether/command": ("tether_msgs/msg/TetherCommand", DEFAULT_PROFILE),
-    "/tether/event_requests": ("tether_msgs/msg/PayloadEventRequest", LATCHED_PROFILE),
-    "/tether/events": ("tether_msgs/msg/PayloadEventReport", LATCHED_PROFILE),
-    "/tether/released": ("tether_msgs/msg/ReleasedBody", DEFAULT_PROFILE),
-    "/tether/markers": ("visualization_msgs/msg/MarkerArray", DEFAULT_PROFILE),
+    topic_names.CLOCK: ("rosgraph_msgs/msg/Clock", CLOCK_PROFILE),
+    topic_names.STATE: ("tether_msgs/msg/TetherState", DEFAULT_PROFILE),
+    topic_names.ORBIT: ("tether_msgs/msg/OrbitElements", DEFAULT_PROFILE),
+    topic_names.COMMAND: ("tether_msgs/msg/TetherCommand", DEFAULT_PROFILE),
+    topic_names.EVENT_REQUESTS: ("tether_msgs/msg/PayloadEventRequest", LATCHED_PROFILE),
+    topic_names.EVENTS: ("tether_msgs/msg/PayloadEventReport", LATCHED_PROFILE),
+    topic_names.RELEASED: ("tether_msgs/msg/ReleasedBody", DEFAULT_PROFILE),
+    topic_names.MARKERS: ("visualization_msgs/msg/MarkerArray", DEFAULT_PROFILE),
 }
 
 
@@ -275,26 +276,28 @@ def synthetic_messages(run: SyntheticRun, topics: Collection[str] | None = None)
         if topic in wanted:
             yield SyntheticMessage(topic, TOPICS[topic][0], time_ns, message)
 
-    yield from emit("/tether/event_requests", 0, _event_request(run, "capture", 0, run.capture_step))
-    yield from emit("/tether/event_requests", 0, _event_request(run, "release", 2, run.release_step))
+    yield from emit(topic_names.EVENT_REQUESTS, 0, _event_request(run, "capture", 0, run.capture_step))
+    yield from emit(topic_names.EVENT_REQUESTS, 0, _event_request(run, "release", 2, run.release_step))
     end1_mass = run.end_mass_kg
     for step in range(run.step_count + 1):
         time_ns = step * run.step_ns
-        yield from emit("/clock", time_ns, new_message("rosgraph_msgs/msg/Clock", clock=_header(time_ns).stamp))
+        yield from emit(
+            topic_names.CLOCK, time_ns, new_message("rosgraph_msgs/msg/Clock", clock=_header(time_ns).stamp)
+        )
         if step == run.capture_step:
             after = end1_mass + run.payload_mass_kg
-            yield from emit("/tether/events", time_ns, _event_report(run, "capture", 0, step, end1_mass, after))
+            yield from emit(topic_names.EVENTS, time_ns, _event_report(run, "capture", 0, step, end1_mass, after))
             end1_mass = after
         if step == run.release_step:
             after = end1_mass - run.payload_mass_kg
-            yield from emit("/tether/events", time_ns, _event_report(run, "release", 2, step, end1_mass, after))
+            yield from emit(topic_names.EVENTS, time_ns, _event_report(run, "release", 2, step, end1_mass, after))
             end1_mass = after
         state = _state(run, step, end1_mass)
-        yield from emit("/tether/state", time_ns, state)
-        yield from emit("/tether/orbit", time_ns, _orbit(run, time_ns, "com", state.r))
-        yield from emit("/tether/orbit", time_ns, _orbit(run, time_ns, "facility", state.r))
+        yield from emit(topic_names.STATE, time_ns, state)
+        yield from emit(topic_names.ORBIT, time_ns, _orbit(run, time_ns, topic_names.ORBIT_BODY_COM, state.r))
+        yield from emit(topic_names.ORBIT, time_ns, _orbit(run, time_ns, topic_names.ORBIT_BODY_FACILITY, state.r))
         if step >= run.release_step:
-            yield from emit("/tether/released", time_ns, _released(run, step, state))
+            yield from emit(topic_names.RELEASED, time_ns, _released(run, step, state))
         command = new_message(
             "tether_msgs/msg/TetherCommand",
             header=_header(time_ns),
@@ -303,9 +306,9 @@ def synthetic_messages(run: SyntheticRun, topics: Collection[str] | None = None)
             axial_force=0.0,
             mode="constant",
         )
-        yield from emit("/tether/command", time_ns, command)
+        yield from emit(topic_names.COMMAND, time_ns, command)
         if step % run.marker_every_steps == 0:
-            yield from emit("/tether/markers", time_ns, _markers(time_ns, state))
+            yield from emit(topic_names.MARKERS, time_ns, _markers(time_ns, state))
 
 
 SCENARIO_TEXT = "name: synthetic\nduration: {duration_s}\ncontrol_step: {step_s}\n"

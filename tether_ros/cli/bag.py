@@ -1,0 +1,181 @@
+"""`tether bag info|export|plot|compare|repair`: inspect, export, plot, compare and repair bags.
+
+None of these needs rclpy. Bad input (a missing directory, something that is not a bag, an
+unknown topic or field) is reported as one line naming the problem, with exit status 2;
+`compare` exits 1 when the bags differ by more than the tolerance.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from pathlib import Path
+
+from tether_ros.bags.compare import Comparison, Tolerance, compare_bags
+from tether_ros.bags.errors import BagError
+from tether_ros.bags.export import FORMATS, export_bag
+from tether_ros.bags.plots import FIGURES, plot_bag, plot_comparison
+from tether_ros.bags.reader import BagReader
+from tether_ros.bags.repair import repair_bag
+from tether_ros.bags.topics import STATE
+from tether_ros.cli.errors import UsageError
+
+EXIT_OK = 0
+EXIT_DIFFERENT = 1
+NANOSECONDS_PER_SECOND = 1e9
+
+Verb = Callable[[argparse.Namespace], int]
+
+
+def _reporting_bag_errors(verb: Verb) -> Verb:
+    """Turn the bag layer's errors into the CLI's one-line usage errors (exit 2)."""
+
+    def run(args: argparse.Namespace) -> int:
+        try:
+            return verb(args)
+        except BagError as error:
+            raise UsageError(str(error)) from None
+        except OSError as error:
+            raise UsageError(f"{error.filename or ''}: {error.strerror or error}") from None
+
+    run.__doc__ = verb.__doc__
+    return run
+
+
+def _qos_summary(reader: BagReader, topic: str) -> str:
+    profiles = reader.topic(topic).offered_qos_profiles
+    return ", ".join(sorted({f"{p.reliability}/{p.durability}" for p in profiles})) or "-"
+
+
+def info(args: argparse.Namespace) -> int:
+    """Print files, time span, message counts per topic and the scenario of a bag."""
+    reader = BagReader(args.bag)
+    meta = reader.metadata
+    print(f"bag:       {reader.path}")
+    print(f"storage:   {meta.storage_identifier}, metadata version {meta.version}, ros_distro {meta.ros_distro}")
+    for item in meta.files:
+        print(f"file:      {item.path} ({item.message_count} messages)")
+    print(f"start:     {meta.starting_time_ns / NANOSECONDS_PER_SECOND:.3f} s")
+    print(f"duration:  {meta.duration_ns / NANOSECONDS_PER_SECOND:.3f} s")
+    print(f"messages:  {meta.message_count}")
+    print(f"scenario:  {reader.scenario_name or '-'}")
+    width = max((len(t.name) for t in meta.topics), default=5)
+    type_width = max((len(t.type) for t in meta.topics), default=4)
+    print("topics:")
+    for topic in meta.topics:
+        print(
+            f"  {topic.name:<{width}}  {topic.type:<{type_width}}  {topic.message_count:>9}  "
+            f"{_qos_summary(reader, topic.name)}"
+        )
+    if args.scenario:
+        print("scenario YAML:")
+        print(reader.scenario_text or "(none recorded)")
+    return EXIT_OK
+
+
+def export(args: argparse.Namespace) -> int:
+    """Write one CSV (and Parquet) file per topic."""
+    result = export_bag(args.bag, args.out_dir, topics=args.topics, formats=args.formats)
+    for path in result.files:
+        print(path)
+    return EXIT_OK
+
+
+def plot(args: argparse.Namespace) -> int:
+    """Write the standard figures as PNG files."""
+    result = plot_bag(args.bag, args.out_dir, names=args.figures)
+    for path in result.written:
+        print(path)
+    for name, reason in result.skipped.items():
+        print(f"skipped {name}: {reason}")
+    return EXIT_OK
+
+
+def _print_comparison(comparison: Comparison) -> None:
+    tolerance = comparison.tolerance
+    print(
+        f"topic {comparison.topic}: {comparison.matched} matched, {comparison.only_in_a} only in the first bag, "
+        f"{comparison.only_in_b} only in the second; tolerance abs {tolerance.absolute:g} rel {tolerance.relative:g}"
+    )
+    width = max((len(f.field) for f in comparison.fields), default=5)
+    print(f"  {'field':<{width}}  {'max abs diff':>13}  {'max rel diff':>13}  {'at (s)':>10}  result")
+    for item in comparison.fields:
+        verdict = "pass" if item.passed else f"FAIL ({item.failures} samples)"
+        print(
+            f"  {item.field:<{width}}  {item.max_abs:13.6g}  {item.max_rel:13.6g}  {item.worst_time_s:10.3f}  {verdict}"
+        )
+    print("PASS" if comparison.passed else "FAIL")
+
+
+def compare(args: argparse.Namespace) -> int:
+    """Compare fields of one topic of two bags; exit 1 when outside the tolerance."""
+    tolerance = Tolerance(absolute=args.atol, relative=args.rtol)
+    comparison = compare_bags(args.bag_a, args.bag_b, topic=args.topic, fields=args.fields, tolerance=tolerance)
+    _print_comparison(comparison)
+    if args.plot:
+        print(plot_comparison(dict(comparison.differences), comparison.time_s, Path(args.plot)))
+    return EXIT_OK if comparison.passed else EXIT_DIFFERENT
+
+
+def repair(args: argparse.Namespace) -> int:
+    """Rebuild the summary of truncated files and metadata.yaml; originals are kept."""
+    result = repair_bag(args.bag)
+    for item in result.files:
+        if item.repaired:
+            print(
+                f"repaired {item.path.name}: {item.message_count} messages kept, {item.discarded_bytes} bytes "
+                f"not carried over; original kept as {item.backup.name if item.backup else '-'}"
+            )
+        else:
+            print(f"intact   {item.path.name}: {item.message_count} messages")
+    print(f"metadata.yaml rebuilt: {result.metadata.message_count} messages in {len(result.files)} file(s)")
+    return EXIT_OK
+
+
+def _add(
+    subparsers: argparse._SubParsersAction[argparse.ArgumentParser], name: str, verb: Verb, help_text: str
+) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(name, help=help_text, description=verb.__doc__)
+    parser.set_defaults(verb=_reporting_bag_errors(verb))
+    return parser
+
+
+def _comma_list(text: str) -> list[str]:
+    return [item.strip() for item in text.split(",") if item.strip()]
+
+
+def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    bag = subparsers.add_parser("bag", help="inspect, export, plot, compare and repair recorded bags")
+    verbs = bag.add_subparsers(title="bag verbs", dest="bag_verb", metavar="VERB")
+    verbs.required = True
+
+    parser = _add(verbs, "info", info, "topics, counts, duration and scenario of a bag")
+    parser.add_argument("bag", type=Path, help="bag directory")
+    parser.add_argument("--scenario", action="store_true", help="also print the recorded scenario YAML")
+
+    parser = _add(verbs, "export", export, "one CSV (and Parquet) file per topic")
+    parser.add_argument("bag", type=Path, help="bag directory")
+    parser.add_argument("out_dir", type=Path, help="output directory (created if missing)")
+    parser.add_argument("--topics", type=_comma_list, help="comma-separated topics (default: all)")
+    parser.add_argument(
+        "--formats", type=_comma_list, help=f"comma-separated, of {', '.join(FORMATS)} (default: all available)"
+    )
+
+    parser = _add(verbs, "plot", plot, "the standard figures as PNG files")
+    parser.add_argument("bag", type=Path, help="bag directory")
+    parser.add_argument("out_dir", type=Path, help="output directory (created if missing)")
+    parser.add_argument("--figures", type=_comma_list, help=f"comma-separated, of {', '.join(FIGURES)}")
+
+    parser = _add(verbs, "compare", compare, "field differences of one topic of two bags, pass or fail")
+    parser.add_argument("bag_a", type=Path, help="first (reference) bag directory")
+    parser.add_argument("bag_b", type=Path, help="second bag directory")
+    parser.add_argument("--topic", default=STATE, help=f"topic to compare (default: {STATE})")
+    parser.add_argument(
+        "--fields", type=_comma_list, help="comma-separated dotted field names (default: every numeric field)"
+    )
+    parser.add_argument("--atol", type=float, default=0.0, help="absolute tolerance (default: 0)")
+    parser.add_argument("--rtol", type=float, default=0.0, help="relative tolerance (default: 0)")
+    parser.add_argument("--plot", type=Path, help="also write the differences over time to this PNG file")
+
+    parser = _add(verbs, "repair", repair, "make an interrupted recording readable again")
+    parser.add_argument("bag", type=Path, help="bag directory")
