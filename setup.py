@@ -1,0 +1,44 @@
+"""Build description of the tether_ros ament_python package.
+
+The version is read from package.xml so that the ROS manifest stays the single source of truth.
+Console scripts land in lib/tether_ros/ (see setup.cfg), which is where `ros2 run` looks.
+"""
+
+from glob import glob
+from pathlib import Path
+from xml.etree import ElementTree
+
+from setuptools import find_packages, setup
+
+PACKAGE_NAME = "tether_ros"
+PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def _manifest_version() -> str:
+    version = ElementTree.parse(PACKAGE_DIR / "package.xml").findtext("version")
+    if not version:
+        raise ValueError("package.xml has no <version>")
+    return version.strip()
+
+
+setup(
+    name=PACKAGE_NAME,
+    version=_manifest_version(),
+    packages=find_packages(include=[PACKAGE_NAME, f"{PACKAGE_NAME}.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE_NAME}"]),
+        (f"share/{PACKAGE_NAME}", ["package.xml"]),
+        (f"share/{PACKAGE_NAME}/scenarios", sorted(glob("scenarios/*.yaml"))),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="tether_ros maintainers",
+    maintainer_email="tether_ros@example.invalid",
+    description="Open simulator of motorised momentum exchange tethers as a ROS 2 subsystem",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "tether = tether_ros.cli.main:main",
+        ],
+    },
+)
