@@ -26,9 +26,12 @@ UNDERLAY_ENV := source scripts/env.bash --underlay
 REQUIREMENTS := requirements/requirements.txt requirements/constraints.txt
 MSG_INPUTS := msg_defs/package.xml msg_defs/CMakeLists.txt $(wildcard msg_defs/msg/*.msg)
 PKG_INPUTS := package.xml setup.py setup.cfg resource/tether_ros $(wildcard scenarios/*.yaml)
-COLCON_BUILD := colcon build --base-paths . msg_defs
+# colcon's own output stays in log/; a failed package's log is printed (colcon_failed below).
+# Builds take a lock: ./tether may start `make build` while another build runs in the same tree.
+COLCON_BUILD := flock $(STAMPS)/build.lock colcon build --base-paths . msg_defs --event-handlers console_direct-
+colcon_failed = { echo "make: building $(1) failed; its log follows" >&2; cat log/latest_build/$(1)/stdout_stderr.log >&2; exit 1; }
 
-LINT_PATHS := tether_ros tests benchmarks setup.py scripts
+LINT_PATHS := $(wildcard tether_ros tests benchmarks) setup.py scripts
 TYPECHECK_STRICT_PATHS := tether_ros/core
 TYPECHECK_PATHS := tether_ros tests setup.py scripts $(wildcard benchmarks/*.py)
 
@@ -45,17 +48,20 @@ $(STAMPS)/venv: $(REQUIREMENTS)
 	fi
 	@$(VENV_PYTHON) -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' || { \
 	    echo "make: $(VENV) is not Python 3.11 (the ROS 2 Jazzy wheels are cp311); remove it" >&2; exit 1; }
-	$(VENV_PYTHON) -m pip install --quiet -c requirements/constraints.txt pip setuptools
-	$(VENV_PYTHON) -m pip install --quiet -c requirements/constraints.txt -r requirements/requirements.txt
+	flock $(STAMPS)/build.lock $(VENV_PYTHON) -m pip install --quiet -c requirements/constraints.txt pip setuptools
+	flock $(STAMPS)/build.lock $(VENV_PYTHON) -m pip install --quiet -c requirements/constraints.txt \
+	    -r requirements/requirements.txt
 	@touch $@
 
 $(STAMPS)/tether_msgs: $(STAMPS)/venv $(MSG_INPUTS)
-	$(UNDERLAY_ENV) && $(COLCON_BUILD) --packages-select tether_msgs \
-	    --cmake-args -DPython3_EXECUTABLE=$(VENV_PYTHON) -DBUILD_TESTING=OFF
+	@echo "make: colcon build tether_msgs (C/C++ and Python message code, about 20 s)"
+	@$(UNDERLAY_ENV) && $(COLCON_BUILD) --packages-select tether_msgs \
+	    --cmake-args -DPython3_EXECUTABLE=$(VENV_PYTHON) -DBUILD_TESTING=OFF || $(call colcon_failed,tether_msgs)
 	@touch $@
 
 $(STAMPS)/tether_ros: $(STAMPS)/tether_msgs $(PKG_INPUTS)
-	$(UNDERLAY_ENV) && $(COLCON_BUILD) --packages-select tether_ros --symlink-install
+	@echo "make: colcon build tether_ros (--symlink-install)"
+	@$(UNDERLAY_ENV) && $(COLCON_BUILD) --packages-select tether_ros --symlink-install || $(call colcon_failed,tether_ros)
 	@touch $@
 
 lint: $(STAMPS)/venv
