@@ -28,8 +28,9 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-pandas</exec_depend>
   <exec_depend>python3-zstandard</exec_depend>
-  <!-- mcap, mcap-ros2-support and rosbags are taken from PyPI (pip), at the versions pinned in
-       requirements/constraints.txt; they are not declared as rosdep keys here. -->
+  <!-- mcap, mcap-ros2-support, rosbags and pydantic (v2; Ubuntu 24.04 packages v1) are taken from
+       PyPI (pip), at the versions pinned in requirements/constraints.txt; they are not declared as
+       rosdep keys here. -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-pytest-timeout</test_depend>
