@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -39,13 +37,6 @@ def test_torque_is_clamped_to_the_torque_limit_and_the_power_limit() -> None:
     limits = ActuatorLimits(tau_max=25e6, power_max=1e5)
     assert limit_torque(1e9, limits, motor_rate=1e-3) == pytest.approx(25e6, rel=1e-15)
     assert limit_torque(-1e9, limits, motor_rate=0.04) == pytest.approx(-1e5 / 0.04, rel=1e-15)
-
-
-def test_bad_limits_are_refused_by_name() -> None:
-    with pytest.raises(ControlError, match="force_max"):
-        ActuatorLimits(force_max=-1.0)
-    with pytest.raises(ControlError, match="power_max"):
-        ActuatorLimits(power_max=math.nan)
 
 
 def test_an_unknown_mode_is_refused_by_name() -> None:

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
 from tether_ros.core.scenario import (
-    PAPERS_MU_M3PS2,
     ScenarioError,
     load_scenario,
     load_scenario_text,
@@ -41,7 +41,7 @@ def _minimal() -> dict[str, object]:
 
 def test_a_minimal_scenario_takes_the_papers_defaults() -> None:
     scenario = load_scenario_text(MINIMAL)
-    assert scenario.earth.mu == PAPERS_MU_M3PS2
+    assert scenario.earth.mu == MU_EARTH_PAPERS_M3PS2
     assert scenario.gravity_elements == 3
     assert scenario.controller.modes == ["constant"]
     assert scenario.integrator.method == "DOP853"

@@ -19,8 +19,9 @@ constant force. Limits are applied last, so no command ever exceeds them.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+
+from tether_ros.core.model import ActuatorLimits
 
 END_STOP_MARGIN = 0.95
 """The axial target is kept within this fraction of ``z_max``, so the hold point is never at a stop."""
@@ -28,27 +29,6 @@ END_STOP_MARGIN = 0.95
 
 class ControlError(ValueError):
     """A controller configured with values it cannot use; the message names the parameter."""
-
-
-@dataclass(frozen=True)
-class ActuatorLimits:
-    tau_max: float = math.inf
-    """N m, largest motor torque magnitude."""
-    power_max: float | None = None
-    """W, largest motor power magnitude ``|tau * motor_rate|``; None for no power limit."""
-    force_max: float = math.inf
-    """N, largest axial drive force magnitude."""
-    z_max: float | None = None
-    """m, end stops of the axial drive; None when the axial drive has no stops."""
-
-    def __post_init__(self) -> None:
-        for name in ("tau_max", "force_max"):
-            if not getattr(self, name) > 0.0:
-                raise ControlError(f"{name} must be positive, got {getattr(self, name)}")
-        for name in ("power_max", "z_max"):
-            value = getattr(self, name)
-            if value is not None and not (value > 0.0 and math.isfinite(value)):
-                raise ControlError(f"{name} must be positive and finite, got {value}")
 
 
 @dataclass(frozen=True)

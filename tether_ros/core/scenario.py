@@ -22,8 +22,7 @@ from pydantic import (
     model_validator,
 )
 
-PAPERS_MU_M3PS2 = 3.9877848e14
-"""Earth's gravitational parameter printed in the three source papers (every seed scenario uses it)."""
+from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
 
 
 class ScenarioError(ValueError):
@@ -51,7 +50,7 @@ class _Section(BaseModel):
 
 
 class Earth(_Section):
-    mu: Positive = PAPERS_MU_M3PS2
+    mu: Positive = MU_EARTH_PAPERS_M3PS2
 
 
 class Facility(_Section):
@@ -74,8 +73,6 @@ class Tether(_Section):
     material_density: Positive
     cross_section_area: Positive | None = None
     taper: Taper | None = None
-    radius: NonNegative = 0.0
-    """Line radius, for the cross-section's spin inertia; 0 neglects it."""
 
     @model_validator(mode="after")
     def _one_mass_law(self) -> Tether:
