@@ -96,7 +96,7 @@ def serialize(message: object, type_name: str) -> bytes:
     return bytes(store.serialize_cdr(message, type_name))
 
 
-def deserialize(data: bytes | memoryview, type_name: str) -> object:
+def deserialize(data: bytes | memoryview, type_name: str) -> Any:
     """The rosbags message object encoded in CDR ``data``."""
     store = project_typestore()
     require_type(type_name, store)

@@ -1,0 +1,29 @@
+"""Fixtures: a short synthetic run with every topic, plus the committed reference bags if any."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from tether_ros.bags.synthetic import SyntheticRun, write_synthetic_bag
+
+from tests.bags.helpers import reference_bags
+
+SHORT_RUN = SyntheticRun(duration_s=300.0, step_s=1.0)
+
+
+@pytest.fixture(scope="session")
+def synthetic_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A 300 s synthetic recording of every topic (read only: copy it before changing it)."""
+    path = tmp_path_factory.mktemp("synthetic") / "run"
+    write_synthetic_bag(path, SHORT_RUN)
+    return path
+
+
+@pytest.fixture(scope="session", params=["synthetic", *[p.name for p in reference_bags()]])
+def any_bag(request: pytest.FixtureRequest, synthetic_bag: Path) -> Path:
+    """The synthetic bag, then each committed reference bag in bags/reference/."""
+    if request.param == "synthetic":
+        return synthetic_bag
+    return next(p for p in reference_bags() if p.name == request.param)
