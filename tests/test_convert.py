@@ -1,0 +1,81 @@
+"""Core objects become complete messages, identical whichever way they are serialised."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from tether_ros.bags.types import deserialize, project_typestore, serialize
+from tether_ros.convert import (
+    build_rosbags,
+    command_fields,
+    header_fields,
+    marker_fields,
+    orbit_fields,
+    state_fields,
+    time_to_ns,
+)
+from tether_ros.core.build import build_run
+from tether_ros.core.control import Command
+from tether_ros.core.outputs import TetherOutputs, derived_outputs
+from tether_ros.core.scenario import load_scenario
+from tether_ros.core.state import Controls
+
+
+@pytest.fixture(scope="module")
+def outputs() -> TetherOutputs:
+    setup = build_run(load_scenario(Path("scenarios/s4_spinup_elliptic.yaml")))
+    return derived_outputs(setup.configuration, setup.initial_state, Controls(motor_torque=5e6))
+
+
+def _field_names(type_name: str) -> set[str]:
+    return {name for name, _ in project_typestore().fielddefs[type_name][1]}
+
+
+def test_the_state_fields_fill_every_field_of_the_message(outputs: TetherOutputs) -> None:
+    assert set(state_fields(outputs, 0, 0)) == _field_names("tether_msgs/msg/TetherState")
+
+
+def test_the_orbit_fields_fill_every_field_of_the_message(outputs: TetherOutputs) -> None:
+    assert set(orbit_fields(outputs.com_orbit, 0)) == _field_names("tether_msgs/msg/OrbitElements")
+
+
+def test_a_command_fills_every_field_but_the_header_defaults() -> None:
+    fields = command_fields(Command(5e6, -10.0, "constant"), step=7, time_ns=70)
+    assert set(fields) == _field_names("tether_msgs/msg/TetherCommand")
+
+
+def test_stamps_split_simulation_time_into_seconds_and_nanoseconds() -> None:
+    assert header_fields(time_to_ns(86_399.999999999))["stamp"] == {"sec": 86_399, "nanosec": 999_999_999}
+    assert time_to_ns(0.1) == 100_000_000
+
+
+@pytest.mark.parametrize(
+    ("type_name", "make"),
+    [
+        ("tether_msgs/msg/TetherState", lambda o: state_fields(o, 12, time_to_ns(60.0))),
+        ("tether_msgs/msg/OrbitElements", lambda o: orbit_fields(o.com_orbit, time_to_ns(60.0))),
+        ("visualization_msgs/msg/MarkerArray", lambda o: marker_fields(o, time_to_ns(60.0))),
+    ],
+)
+def test_a_message_survives_cdr_with_every_value_intact(outputs: TetherOutputs, type_name: str, make: Any) -> None:
+    fields = make(outputs)
+    decoded = deserialize(serialize(build_rosbags(type_name, fields), type_name), type_name)
+    _assert_matches(decoded, fields)
+
+
+def _assert_matches(message: Any, fields: Any) -> None:
+    for name, value in fields.items():
+        actual = getattr(message, name)
+        if isinstance(value, dict):
+            _assert_matches(actual, value)
+        elif isinstance(value, list):
+            assert len(actual) == len(value)
+            for item, expected in zip(actual, value, strict=True):
+                _assert_matches(item, expected)
+        else:
+            # CDR keeps float64 bits exactly; ColorRGBA's float32 fields keep float32 bits.
+            assert actual == value or np.float32(actual) == np.float32(value), name

@@ -1,0 +1,197 @@
+"""Conversions between core objects and tether_msgs messages (layer 2 of the architecture).
+
+A message is described once, as a nested mapping of field values built from core objects. The dynamics
+node fills an rclpy message from it (:func:`fill_rclpy`); the headless runner builds the rosbags message
+(:func:`build_rosbags`). Both therefore carry the same values, and a headless bag decodes to the same state
+messages as one recorded through DDS. Nothing here imports rclpy at module level.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from tether_ros.core.control import Command
+from tether_ros.core.orbits import OrbitElements
+from tether_ros.core.outputs import TetherOutputs
+
+Fields = dict[str, Any]
+
+FRAME_ID = "eci"
+"""The Earth-centred inertial frame of every position and velocity (x, y span the orbit plane)."""
+
+EARTH_RADIUS_M = 6.378137e6
+"""Earth's equatorial radius, for the Earth marker only (the dynamics treat Earth as a point mass)."""
+
+NANOSECONDS_PER_SECOND = 1_000_000_000
+
+_NOT_IN_STATE_MESSAGE = frozenset(
+    {"time", "end1_papers_root_load", "end2_papers_root_load", "com_orbit", "facility_orbit"}
+)
+"""Fields of TetherOutputs that TetherState.msg does not carry (the orbits go to /tether/orbit)."""
+
+MARKER_SPHERE = 2
+MARKER_LINE_STRIP = 4
+MARKER_ADD = 0
+"""visualization_msgs/Marker constants."""
+
+
+def time_to_ns(time_s: float) -> int:
+    """Simulation time in integer nanoseconds (rounded: control steps are exact in ns)."""
+    return round(time_s * NANOSECONDS_PER_SECOND)
+
+
+def stamp_fields(time_ns: int) -> Fields:
+    sec, nanosec = divmod(time_ns, NANOSECONDS_PER_SECOND)
+    return {"sec": sec, "nanosec": nanosec}
+
+
+def header_fields(time_ns: int) -> Fields:
+    return {"stamp": stamp_fields(time_ns), "frame_id": FRAME_ID}
+
+
+def _xyz(vector: Sequence[float]) -> Fields:
+    return {"x": float(vector[0]), "y": float(vector[1]), "z": float(vector[2]) if len(vector) > 2 else 0.0}
+
+
+def state_fields(outputs: TetherOutputs, step: int, time_ns: int) -> Fields:
+    """``tether_msgs/msg/TetherState`` for the state at the end of control step ``step``."""
+    fields: Fields = {"header": header_fields(time_ns), "step": step}
+    for item in dataclasses.fields(outputs):
+        if item.name not in _NOT_IN_STATE_MESSAGE:
+            value = getattr(outputs, item.name)
+            fields[item.name] = _xyz(value) if isinstance(value, tuple) else float(value)
+    return fields
+
+
+def orbit_fields(elements: OrbitElements, time_ns: int) -> Fields:
+    """``tether_msgs/msg/OrbitElements``."""
+    return {
+        "header": header_fields(time_ns),
+        "body": elements.body,
+        "semi_major_axis": elements.semi_major_axis,
+        "eccentricity": elements.eccentricity,
+        "argument_of_perigee": elements.argument_of_perigee,
+        "true_anomaly": elements.true_anomaly,
+        "perigee_radius": elements.perigee_radius,
+        "apogee_radius": elements.apogee_radius,
+        "period": elements.period,
+        "specific_energy": elements.specific_energy,
+        "c3": elements.c3,
+        "escape": bool(elements.escape),
+    }
+
+
+def command_fields(command: Command, step: int, time_ns: int) -> Fields:
+    """``tether_msgs/msg/TetherCommand`` for control step ``step`` (which starts at ``time_ns``)."""
+    return {
+        "header": header_fields(time_ns),
+        "step": step,
+        "motor_torque": command.motor_torque,
+        "axial_force": command.axial_force,
+        "mode": command.mode,
+    }
+
+
+def clock_fields(time_ns: int) -> Fields:
+    """``rosgraph_msgs/msg/Clock``."""
+    return {"clock": stamp_fields(time_ns)}
+
+
+def _marker(marker_id: int, namespace: str, kind: int, time_ns: int, **fields: Any) -> Fields:
+    marker: Fields = {
+        "header": header_fields(time_ns),
+        "ns": namespace,
+        "id": marker_id,
+        "type": kind,
+        "action": MARKER_ADD,
+        "pose": {"position": _xyz((0.0, 0.0, 0.0)), "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+        "frame_locked": False,
+    }
+    marker.update(fields)
+    return marker
+
+
+def _sphere(
+    marker_id: int,
+    namespace: str,
+    time_ns: int,
+    centre: Sequence[float],
+    diameter_m: float,
+    rgba: tuple[float, float, float, float],
+) -> Fields:
+    return _marker(
+        marker_id,
+        namespace,
+        MARKER_SPHERE,
+        time_ns,
+        pose={"position": _xyz(centre), "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+        scale=_xyz((diameter_m, diameter_m, diameter_m)),
+        color=dict(zip("rgba", rgba, strict=True)),
+    )
+
+
+def marker_fields(outputs: TetherOutputs, time_ns: int, body_diameter_m: float = 2000.0) -> Fields:
+    """``visualization_msgs/msg/MarkerArray``: Earth, the tether, the facility and the end bodies.
+
+    Bodies are drawn far larger than they are (``body_diameter_m``) so they show at orbital scale.
+    """
+    tether = _marker(
+        1,
+        "tether",
+        MARKER_LINE_STRIP,
+        time_ns,
+        points=[_xyz(outputs.end2_position), _xyz(outputs.facility_position), _xyz(outputs.end1_position)],
+        scale=_xyz((body_diameter_m / 4.0, 0.0, 0.0)),
+        color={"r": 0.9, "g": 0.9, "b": 0.9, "a": 1.0},
+    )
+    return {
+        "markers": [
+            _sphere(0, "earth", time_ns, (0.0, 0.0, 0.0), 2.0 * EARTH_RADIUS_M, (0.2, 0.4, 0.9, 0.6)),
+            tether,
+            _sphere(2, "facility", time_ns, outputs.facility_position, body_diameter_m, (1.0, 0.8, 0.1, 1.0)),
+            _sphere(3, "end1", time_ns, outputs.end1_position, body_diameter_m, (0.9, 0.2, 0.2, 1.0)),
+            _sphere(4, "end2", time_ns, outputs.end2_position, body_diameter_m, (0.2, 0.9, 0.3, 1.0)),
+        ]
+    }
+
+
+def _element_class(type_string: str) -> Any:
+    """The rclpy class of a sequence's element type, from ``sequence<pkg/Type>`` or ``pkg/Type[3]``."""
+    name = type_string.removeprefix("sequence<").split(">")[0].split(",")[0].split("[")[0]
+    package, _, type_name = name.partition("/")
+    return getattr(importlib.import_module(f"{package}.msg"), type_name)
+
+
+def fill_rclpy(message: Any, fields: Mapping[str, Any]) -> Any:
+    """Set ``fields`` on an rclpy message object, recursing into nested messages and sequences of them."""
+    types = message.get_fields_and_field_types()
+    for name, value in fields.items():
+        if isinstance(value, Mapping):
+            fill_rclpy(getattr(message, name), value)
+        elif isinstance(value, list) and value and isinstance(value[0], Mapping):
+            element_class = _element_class(types[name])
+            setattr(message, name, [fill_rclpy(element_class(), item) for item in value])
+        else:
+            setattr(message, name, value)
+    return message
+
+
+def build_rosbags(type_name: str, fields: Mapping[str, Any]) -> Any:
+    """The rosbags message object of ``type_name`` with ``fields`` (defaults for the rest)."""
+    from tether_ros.bags.types import new_message, project_typestore
+
+    field_types: dict[str, Any] = dict(project_typestore().fielddefs[type_name][1])
+    values: Fields = {}
+    for name, value in fields.items():
+        detail: Any = field_types.get(name, (None, None))[1]
+        if isinstance(value, Mapping):
+            values[name] = build_rosbags(detail, value)
+        elif isinstance(value, list) and value and isinstance(value[0], Mapping):
+            (_, element_type), _ = detail
+            values[name] = [build_rosbags(element_type, item) for item in value]
+        else:
+            values[name] = value
+    return new_message(type_name, **values)
