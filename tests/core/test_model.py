@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import Any
 
 import pytest
 
@@ -23,7 +24,7 @@ from tether_ros.core.tether import UniformTether
 TETHER = UniformTether(half_length=50_000.0, material_density=970.0, cross_section_area=62.83e-6)
 
 
-def cartmell_model(**changes: object) -> TetherModel:
+def cartmell_model(**changes: Any) -> TetherModel:
     model = TetherModel(
         earth=Earth(),
         facility=Facility(mass=5000.0, radius=0.5),

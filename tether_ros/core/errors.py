@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 
-class ModelParameterError(ValueError):
-    """A model description parameter is non-physical, non-finite or inconsistent."""
+class ParameterError(ValueError):
+    """Base of the errors that name one bad value: ``parameter``, ``value`` and the unmet requirement."""
 
     def __init__(self, parameter: str, value: object, requirement: str) -> None:
         self.parameter = parameter
@@ -13,26 +13,32 @@ class ModelParameterError(ValueError):
         super().__init__(f"{parameter} = {value!r}: {requirement}")
 
 
-class IntegratorSettingsError(ValueError):
+class ModelParameterError(ParameterError):
+    """A model description parameter is non-physical, non-finite or inconsistent."""
+
+
+class IntegratorSettingsError(ParameterError):
     """An integrator setting (method, tolerance, step) is not usable."""
 
-    def __init__(self, parameter: str, value: object, requirement: str) -> None:
-        self.parameter = parameter
-        self.value = value
-        super().__init__(f"{parameter} = {value!r}: {requirement}")
 
-
-class StateValueError(ValueError):
-    """A state or control value is non-finite or outside what the model accepts."""
-
-    def __init__(self, parameter: str, value: object, requirement: str) -> None:
-        self.parameter = parameter
-        self.value = value
-        super().__init__(f"{parameter} = {value!r}: {requirement}")
+class StateValueError(ParameterError):
+    """A state, control or step value is non-finite or outside what the model accepts."""
 
 
 class ControlLimitError(StateValueError):
     """A commanded actuator value exceeds its limit."""
+
+
+class TriggerParameterError(ParameterError):
+    """A trigger is given a value it cannot use."""
+
+
+class IntegrationFailedError(RuntimeError):
+    """The ODE solver gave up (its message is kept); the state it reached is attached."""
+
+    def __init__(self, message: str, time: float) -> None:
+        self.time = time
+        super().__init__(f"integration failed at t = {time} s: {message}")
 
 
 class EventRefusedError(ValueError):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -153,6 +154,12 @@ def line_moments(tether: Tether, lower: float, upper: float) -> LineMoments:
         second_moment=float(w @ (density * u * u)),
         cross_section_inertia=float(w @ (density * radius_squared)) / 4.0,
     )
+
+
+def line_integral(tether: Tether, lower: float, upper: float, weight: Callable[[FloatArray], FloatArray]) -> float:
+    """Integral of ``lam(u) * weight(u) du`` over the material between ``lower`` and ``upper``."""
+    u, w = _quadrature(lower, upper)
+    return float(w @ (tether.line_density(np.abs(u)) * weight(u)))
 
 
 def gravity_elements(tether: Tether, elements_per_subspan: int) -> tuple[FloatArray, FloatArray]:

@@ -1,0 +1,108 @@
+"""Configurations and initial states of the validation cases (validation.md), shared by the core tests."""
+
+from __future__ import annotations
+
+import math
+
+from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2, SUN_DESIGN_SPEED_FACTOR
+from tether_ros.core.initial import hanging_orbit_rate, state_from_coordinates
+from tether_ros.core.model import (
+    ActuatorLimits,
+    Configuration,
+    Earth,
+    EndBody,
+    Facility,
+    MotorReaction,
+    Outrigger,
+    TetherModel,
+)
+from tether_ros.core.state import MotionState
+from tether_ros.core.tether import TaperedTether, UniformTether
+
+CARTMELL_HALF_LENGTH = 50_000.0
+CARTMELL_PAYLOAD = 1000.0
+S4_INITIAL = {"r": 6_870_000.0, "theta": 97.1877, "theta_dot": 0.00121485}
+CIRCULAR_RADIUS = 6_870_000.0
+
+SUN_MOON_RADIUS = 3.844e8
+SUN_PERIGEE = 6.728e6
+SUN_APOGEE = 1.036e7
+SUN_HALF_LENGTH = 10_000.0
+SUN_PAYLOAD = 500.0
+SUN_EQUIPMENT = 200.0
+SUN_FACILITY = 5000.0
+SUN_SPIN_RATE = 0.2307959
+
+
+def cartmell_config(
+    *,
+    reaction: MotorReaction = MotorReaction.LVLH,
+    axial_drive: bool = False,
+    end2_payload: float = CARTMELL_PAYLOAD,
+    outrigger: Outrigger | None = None,
+    z_max: float | None = None,
+    gravity_elements: int = 3,
+) -> Configuration:
+    """The Cartmell papers' tether (001, 002), papers' mu."""
+    model = TetherModel(
+        earth=Earth(MU_EARTH_PAPERS_M3PS2),
+        facility=Facility(mass=5000.0, radius=0.5),
+        tether=UniformTether(CARTMELL_HALF_LENGTH, material_density=970.0, cross_section_area=62.83e-6),
+        limits=ActuatorLimits(z_max=z_max),
+        motor_reaction=reaction,
+        axial_drive=axial_drive,
+        outrigger=outrigger,
+        gravity_elements=gravity_elements,
+    )
+    return Configuration(
+        model,
+        EndBody(equipment_mass=0.0, payload_mass=CARTMELL_PAYLOAD, radius=0.5),
+        EndBody(equipment_mass=0.0, payload_mass=end2_payload, radius=0.5),
+    )
+
+
+def hanging_state(config: Configuration, psi: float = 0.0, z: float = 0.0) -> MotionState:
+    """S1-type start: circular orbit at 6870 km, tether at ``psi`` from the vertical, no spin rate."""
+    rate = hanging_orbit_rate(config, CIRCULAR_RADIUS, z)
+    return state_from_coordinates(CIRCULAR_RADIUS, 0.0, 0.0, rate, psi, 0.0, z)
+
+
+def s4_state() -> MotionState:
+    """S4/S5 start: perigee of the e = 0.2 orbit, tether vertical, not spinning relative to LVLH."""
+    return state_from_coordinates(S4_INITIAL["r"], S4_INITIAL["theta"], 0.0, S4_INITIAL["theta_dot"], 0.0, 0.0)
+
+
+def sun_capture_tip_speed() -> float:
+    """m/s, Sun et al. Eq. (10): transfer-orbit perigee speed at the tip minus the facility's speed."""
+    mu = MU_EARTH_PAPERS_M3PS2
+    tip = SUN_PERIGEE + SUN_HALF_LENGTH
+    payload = math.sqrt(2 * mu * SUN_MOON_RADIUS / (tip * (SUN_MOON_RADIUS + tip)))
+    facility = math.sqrt(2 * mu * SUN_APOGEE / (SUN_PERIGEE * (SUN_APOGEE + SUN_PERIGEE)))
+    return payload - facility
+
+
+def sun_tether() -> TaperedTether:
+    """S7's tapered tether, sized for 1.08 times the capture tip speed."""
+    return TaperedTether(
+        half_length=SUN_HALF_LENGTH,
+        material_density=1330.0,
+        strength=7.0e9,
+        design_tip_speed=SUN_DESIGN_SPEED_FACTOR * sun_capture_tip_speed(),
+        design_tip_mass=SUN_PAYLOAD + SUN_EQUIPMENT,
+    )
+
+
+def sun_config(payload1: float = 0.0, payload2: float = 0.0) -> Configuration:
+    """S7 before capture: capture equipment only at both ends."""
+    model = TetherModel(
+        earth=Earth(MU_EARTH_PAPERS_M3PS2),
+        facility=Facility(mass=SUN_FACILITY, radius=0.5),
+        tether=sun_tether(),
+        limits=ActuatorLimits(),
+        motor_reaction=MotorReaction.INERTIAL,
+    )
+    return Configuration(
+        model,
+        EndBody(equipment_mass=SUN_EQUIPMENT, payload_mass=payload1, radius=0.5),
+        EndBody(equipment_mass=SUN_EQUIPMENT, payload_mass=payload2, radius=0.5),
+    )

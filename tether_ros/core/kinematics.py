@@ -1,0 +1,100 @@
+"""Positions, velocities and Jacobians of the facility, the ends and the centre of mass (frame "eci").
+
+Vectors are numpy arrays ``(x, y)`` in the orbit plane. ``e`` points from the facility towards end 1 at
+inertial angle ``phi = theta + psi``; ``e_perp`` is ``e`` turned +90 degrees.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tether_ros.core.model import Configuration
+from tether_ros.core.state import MotionState
+from tether_ros.core.tether import FloatArray
+
+
+def _unit(angle: float) -> FloatArray:
+    return np.array([math.cos(angle), math.sin(angle)])
+
+
+def _perp(angle: float) -> FloatArray:
+    return np.array([-math.sin(angle), math.cos(angle)])
+
+
+def end_material_coordinate(config: Configuration, end: int) -> float:
+    """m, ``+l`` for end 1 and ``-l`` for end 2."""
+    config.end_body(end)  # validates ``end``
+    return config.half_length if end == 1 else -config.half_length
+
+
+def facility_position(state: MotionState) -> FloatArray:
+    """m, ``R e_r``."""
+    return state.r * _unit(state.theta)
+
+
+def facility_velocity(state: MotionState) -> FloatArray:
+    """m/s, ``R' e_r + R theta' e_theta``."""
+    return state.r_dot * _unit(state.theta) + state.r * state.theta_dot * _perp(state.theta)
+
+
+def material_point_position(state: MotionState, material_coordinate: float) -> FloatArray:
+    """m, position of the tether material at ``u``: ``P_f + (u - z) e``."""
+    return facility_position(state) + (material_coordinate - state.z) * _unit(state.theta + state.psi)
+
+
+def material_point_velocity(state: MotionState, material_coordinate: float) -> FloatArray:
+    """m/s, ``V_f - z' e + (u - z) phi' e_perp``."""
+    phi = state.theta + state.psi
+    return (
+        facility_velocity(state)
+        - state.z_dot * _unit(phi)
+        + (material_coordinate - state.z) * state.spin_rate * _perp(phi)
+    )
+
+
+def end_position(config: Configuration, state: MotionState, end: int) -> FloatArray:
+    """m, inertial position of end 1 or 2."""
+    return material_point_position(state, end_material_coordinate(config, end))
+
+
+def end_velocity(config: Configuration, state: MotionState, end: int) -> FloatArray:
+    """m/s, inertial velocity of end 1 or 2."""
+    return material_point_velocity(state, end_material_coordinate(config, end))
+
+
+def com_offset(config: Configuration, z: float) -> float:
+    """m, centre of mass position along the tether from the facility, ``S1 / M_total``."""
+    return config.mass.first_moment_about_facility(z) / config.total_mass
+
+
+def com_position(config: Configuration, state: MotionState) -> FloatArray:
+    """m, ``P_f + (S1 / M) e``."""
+    return facility_position(state) + com_offset(config, state.z) * _unit(state.theta + state.psi)
+
+
+def com_velocity(config: Configuration, state: MotionState) -> FloatArray:
+    """m/s, derivative of :func:`com_position` (``S1' = -m_b z'``)."""
+    phi = state.theta + state.psi
+    offset = com_offset(config, state.z)
+    offset_rate = -config.mass.carried_mass * state.z_dot / config.total_mass
+    return facility_velocity(state) + offset_rate * _unit(phi) + offset * state.spin_rate * _perp(phi)
+
+
+def material_point_jacobian(state: MotionState, material_coordinate: float) -> FloatArray:
+    """2 x 5 Jacobian of a material point's position with respect to (R, theta, psi, z, beta)."""
+    phi = state.theta + state.psi
+    arm = material_coordinate - state.z
+    along, across = _unit(phi), _perp(phi)
+    jacobian = np.zeros((2, 5))
+    jacobian[:, 0] = _unit(state.theta)
+    jacobian[:, 1] = state.r * _perp(state.theta) + arm * across
+    jacobian[:, 2] = arm * across
+    jacobian[:, 3] = -along
+    return jacobian
+
+
+def com_radial_rate(config: Configuration, state: MotionState) -> float:
+    """m^2/s, ``r_com . v_com``: zero at a perigee or apogee of the centre of mass."""
+    return float(com_position(config, state) @ com_velocity(config, state))

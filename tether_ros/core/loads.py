@@ -1,0 +1,70 @@
+"""Axial loads at the sub-span roots from Newton's second law on the outboard part (physics.md s. 8).
+
+The part outboard of root ``i`` is the tether material between the facility (``u = z``) and end
+``i``, plus end body ``i``. Along ``e`` each of its points accelerates at
+``a_f . e - z'' - (u - z) phi'^2``, so the root force is the outboard gravity along ``e`` minus the
+outboard mass times that acceleration; exact for the rigid model. Gravity on the outboard tether is
+integrated over the continuous line density (quadrature), not lumped.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from tether_ros.core.dynamics import accelerations
+from tether_ros.core.model import Configuration
+from tether_ros.core.state import Controls, MotionState
+from tether_ros.core.tether import FloatArray, line_integral, line_moments
+
+
+@dataclass(frozen=True)
+class RootLoad:
+    """Load at one sub-span root."""
+
+    load: float
+    """N, axial force at the root, tension positive."""
+    stress: float
+    """Pa, load over the root cross-section."""
+    papers_load: float
+    """N, the papers' centripetal formula ``(M_tip l + lam l^2 / 2) psi'^2`` (its general form)."""
+
+
+def _axial_acceleration_of_facility(state: MotionState, radial_accel: float, polar_accel: float) -> float:
+    """m/s^2, ``a_f . e`` from the polar accelerations of the facility."""
+    radial = radial_accel - state.r * state.theta_dot**2
+    transverse = state.r * polar_accel + 2.0 * state.r_dot * state.theta_dot
+    return radial * math.cos(state.psi) + transverse * math.sin(state.psi)
+
+
+def root_load(config: Configuration, state: MotionState, controls: Controls, end: int) -> RootLoad:
+    """Axial load at the root of the sub-span towards ``end`` (1 or 2)."""
+    body = config.end_body(end)
+    length, z = config.half_length, state.z
+    side = 1.0 if end == 1 else -1.0
+    lower, upper = (z, length) if end == 1 else (-length, z)
+    tether = config.model.tether
+    line = line_moments(tether, lower, upper)
+    end_arm = side * length - z
+    outboard_mass = line.mass + body.mass
+    outboard_first = line.first_moment - z * line.mass + body.mass * end_arm
+
+    accel = accelerations(config, controls, state)
+    along_accel = _axial_acceleration_of_facility(state, accel[0], accel[1]) - accel[3]
+    inertial = outboard_mass * along_accel - outboard_first * state.spin_rate**2
+
+    mu, r, cos_psi = config.model.earth.mu, state.r, math.cos(state.psi)
+
+    def gravity_along(offset: FloatArray) -> FloatArray:
+        distance_squared = r * r + offset * offset + 2.0 * r * offset * cos_psi
+        along: FloatArray = -mu * (r * cos_psi + offset) / (distance_squared * np.sqrt(distance_squared))
+        return along
+
+    gravity = line_integral(tether, lower, upper, lambda u: gravity_along(u - z))
+    gravity += body.mass * float(gravity_along(np.array([end_arm]))[0])
+    load = side * (gravity - inertial)
+    root_area = float(tether.area(np.array([abs(z)]))[0])
+    papers = (body.mass * abs(end_arm) + abs(line.first_moment - z * line.mass)) * state.psi_dot**2
+    return RootLoad(load=load, stress=load / root_area, papers_load=papers)

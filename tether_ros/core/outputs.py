@@ -1,0 +1,137 @@
+"""Derived outputs of physics.md section 8, as one flat record a ROS conversion layer can copy.
+
+Every field of ``TetherState.msg`` except ``header`` and ``step`` appears in :class:`TetherOutputs`
+under the same name (vectors as ``(x, y, 0)``); the extra fields at the end are the orbit elements of
+the centre of mass and the facility (``OrbitElements.msg``) and the papers' root-load formula.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tether_ros.core.dynamics import angular_momentum, kinetic_energy, potential_energy
+from tether_ros.core.kinematics import (
+    com_offset,
+    com_position,
+    com_velocity,
+    end_position,
+    end_velocity,
+    facility_position,
+    facility_velocity,
+)
+from tether_ros.core.loads import root_load
+from tether_ros.core.model import Configuration
+from tether_ros.core.orbits import OrbitElements, elements_from_state
+from tether_ros.core.state import Controls, MotionState
+from tether_ros.core.tether import FloatArray
+
+Vector3 = tuple[float, float, float]
+
+
+def _vector3(vector: FloatArray) -> Vector3:
+    return (float(vector[0]), float(vector[1]), 0.0)
+
+
+@dataclass(frozen=True)
+class TetherOutputs:
+    """Field names and units as in ``TetherState.msg`` (plus the extras documented there)."""
+
+    time: float
+    r: float
+    theta: float
+    psi: float
+    z: float
+    beta: float
+    r_dot: float
+    theta_dot: float
+    psi_dot: float
+    z_dot: float
+    beta_dot: float
+    spin_rate: float
+    com_offset: float
+    end1_mass: float
+    end2_mass: float
+    end1_relative_speed: float
+    end2_relative_speed: float
+    end1_root_load: float
+    end2_root_load: float
+    end1_root_stress: float
+    end2_root_stress: float
+    kinetic_energy: float
+    potential_energy: float
+    total_energy: float
+    motor_work: float
+    axial_work: float
+    angular_momentum: float
+    motor_torque: float
+    axial_force: float
+    facility_position: Vector3
+    facility_velocity: Vector3
+    com_position: Vector3
+    com_velocity: Vector3
+    end1_position: Vector3
+    end1_velocity: Vector3
+    end2_position: Vector3
+    end2_velocity: Vector3
+    end1_papers_root_load: float
+    """N, ``(M_tip l + lam l^2/2) psi'^2``, for comparison with the papers (not in the message)."""
+    end2_papers_root_load: float
+    com_orbit: OrbitElements
+    """Osculating elements of the centre of mass (body "com")."""
+    facility_orbit: OrbitElements
+    """Osculating elements of the facility (body "facility")."""
+
+
+def derived_outputs(config: Configuration, state: MotionState, controls: Controls) -> TetherOutputs:
+    """Every derived output at ``state``; ``controls`` are those held over the step ending there."""
+    mu = config.model.earth.mu
+    facility_r, facility_v = facility_position(state), facility_velocity(state)
+    com_r, com_v = com_position(config, state), com_velocity(config, state)
+    ends = {end: (end_position(config, state, end), end_velocity(config, state, end)) for end in (1, 2)}
+    loads = {end: root_load(config, state, controls, end) for end in (1, 2)}
+    kinetic, potential = kinetic_energy(config, state), potential_energy(config, state)
+    return TetherOutputs(
+        time=state.time,
+        r=state.r,
+        theta=state.theta,
+        psi=state.psi,
+        z=state.z,
+        beta=state.beta,
+        r_dot=state.r_dot,
+        theta_dot=state.theta_dot,
+        psi_dot=state.psi_dot,
+        z_dot=state.z_dot,
+        beta_dot=state.beta_dot,
+        spin_rate=state.spin_rate,
+        com_offset=com_offset(config, state.z),
+        end1_mass=config.end1.mass,
+        end2_mass=config.end2.mass,
+        end1_relative_speed=float(np.linalg.norm(ends[1][1] - facility_v)),
+        end2_relative_speed=float(np.linalg.norm(ends[2][1] - facility_v)),
+        end1_root_load=loads[1].load,
+        end2_root_load=loads[2].load,
+        end1_root_stress=loads[1].stress,
+        end2_root_stress=loads[2].stress,
+        kinetic_energy=kinetic,
+        potential_energy=potential,
+        total_energy=kinetic + potential,
+        motor_work=state.motor_work,
+        axial_work=state.axial_work,
+        angular_momentum=angular_momentum(config, state),
+        motor_torque=controls.motor_torque,
+        axial_force=controls.axial_force if config.model.axial_drive else 0.0,
+        facility_position=_vector3(facility_r),
+        facility_velocity=_vector3(facility_v),
+        com_position=_vector3(com_r),
+        com_velocity=_vector3(com_v),
+        end1_position=_vector3(ends[1][0]),
+        end1_velocity=_vector3(ends[1][1]),
+        end2_position=_vector3(ends[2][0]),
+        end2_velocity=_vector3(ends[2][1]),
+        end1_papers_root_load=loads[1].papers_load,
+        end2_papers_root_load=loads[2].papers_load,
+        com_orbit=elements_from_state(mu, com_r, com_v, "com"),
+        facility_orbit=elements_from_state(mu, facility_r, facility_v, "facility"),
+    )

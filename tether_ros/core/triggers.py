@@ -1,0 +1,86 @@
+"""Conditions that stop a step at an exact instant, located by root finding (physics.md section 7.4).
+
+A trigger other than :class:`TimeTrigger` is armed strictly after its ``after`` time (by
+``ARMING_DELAY_S``), so a trigger created at the instant of its own condition waits for the next one.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from tether_ros.core.checks import require_finite
+from tether_ros.core.errors import TriggerParameterError
+from tether_ros.core.kinematics import com_radial_rate
+from tether_ros.core.model import Configuration
+from tether_ros.core.state import MotionState
+
+ARMING_DELAY_S = 1e-6
+"""s; far below any orbital or spin time scale, far above the rounding of an event root."""
+
+
+@dataclass(frozen=True)
+class TimeTrigger:
+    """At simulation time ``time`` (immediately if it has passed)."""
+
+    time: float
+
+    def __post_init__(self) -> None:
+        require_finite("trigger.time", self.time, TriggerParameterError)
+
+
+@dataclass(frozen=True)
+class PerigeeTrigger:
+    """At the next perigee of the centre of mass after ``after``: ``r . v`` rising through zero."""
+
+    after: float = 0.0
+
+    def __post_init__(self) -> None:
+        require_finite("trigger.after", self.after, TriggerParameterError)
+
+
+@dataclass(frozen=True)
+class AlignmentTrigger:
+    """At the next alignment with the local vertical after ``after``, end 1 up or end 1 down."""
+
+    end1_up: bool
+    after: float = 0.0
+
+    def __post_init__(self) -> None:
+        require_finite("trigger.after", self.after, TriggerParameterError)
+
+
+@dataclass(frozen=True)
+class ConditionTrigger:
+    """When ``condition(state)`` crosses zero in ``direction`` (+1 rising, -1 falling, 0 either)."""
+
+    condition: Callable[[MotionState], float]
+    direction: int = 0
+    after: float = 0.0
+
+    def __post_init__(self) -> None:
+        require_finite("trigger.after", self.after, TriggerParameterError)
+        if self.direction not in (-1, 0, 1):
+            raise TriggerParameterError("trigger.direction", self.direction, "must be -1, 0 or +1")
+
+
+Trigger = TimeTrigger | PerigeeTrigger | AlignmentTrigger | ConditionTrigger
+RootTrigger = PerigeeTrigger | AlignmentTrigger | ConditionTrigger
+
+
+def arming_time(trigger: RootTrigger) -> float:
+    """s, from when roots of this trigger count."""
+    return trigger.after + ARMING_DELAY_S
+
+
+def trigger_condition(trigger: RootTrigger, config: Configuration) -> tuple[Callable[[MotionState], float], int]:
+    """The function whose root is the trigger, and the crossing direction that counts."""
+    if isinstance(trigger, PerigeeTrigger):
+        return (lambda state: com_radial_rate(config, state)), 1
+    if isinstance(trigger, AlignmentTrigger):
+        # sin(psi/2) vanishes exactly at psi = 2k pi (end 1 up), cos(psi/2) at psi = (2k+1) pi.
+        if trigger.end1_up:
+            return (lambda state: math.sin(0.5 * state.psi)), 0
+        return (lambda state: math.cos(0.5 * state.psi)), 0
+    return trigger.condition, trigger.direction
