@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from rosbags.interfaces import Nodetype
 from rosbags.typesys.store import Typestore
 
+from .cdr_columns import decode_fixed_layout
 from .errors import UnknownFieldError
 from .reader import BagReader
 
@@ -125,6 +126,32 @@ def _column(values: Sequence[Any], dtype: Any) -> NDArray[Any]:
     return np.asarray(values, dtype=dtype)
 
 
+def _decode_one_by_one(
+    type_name: str, store: Typestore, payloads: Sequence[bytes], wanted: Sequence[str]
+) -> list[Sequence[Any]]:
+    getter = attrgetter(*wanted)
+    deserialize = store.deserialize_cdr
+    rows = [getter(deserialize(data, type_name)) for data in payloads]
+    if len(wanted) == 1:
+        return [rows]
+    return list(zip(*rows, strict=True)) if rows else [[] for _ in wanted]
+
+
+def _decode(
+    type_name: str,
+    store: Typestore,
+    payloads: Sequence[bytes],
+    wanted: Sequence[str],
+    available: Mapping[str, LeafField],
+) -> dict[str, NDArray[Any]]:
+    """Columns of ``wanted``: vectorised when the layout is fixed, else message by message."""
+    fast = decode_fixed_layout(type_name, store, payloads)
+    if fast is not None:
+        return {name: fast[name] for name in wanted}
+    values = _decode_one_by_one(type_name, store, payloads, wanted)
+    return {name: _column(column, available[name].dtype) for name, column in zip(wanted, values, strict=True)}
+
+
 def read_topic(bag: BagReader | Path | str, topic: str, fields: Sequence[str] | None = None) -> TopicTable:
     """Decode ``topic`` into columns; ``fields`` limits them (dotted names; unknown ones raise)."""
     reader = bag if isinstance(bag, BagReader) else BagReader(bag)
@@ -138,20 +165,13 @@ def read_topic(bag: BagReader | Path | str, topic: str, fields: Sequence[str] | 
                 raise UnknownFieldError(f"topic {topic!r} ({type_name})", name)
         if fields is not None:  # stamps are kept for matching and time axes
             wanted += [name for name in (STAMP_SEC, STAMP_NANOSEC) if name in available and name not in wanted]
-        getter = attrgetter(*wanted)
-        single = len(wanted) == 1
         connections = [c for c in any_reader.connections if c.topic == topic]
         times: list[int] = []
-        rows: list[Any] = []
-        deserialize = store.deserialize_cdr
-        for connection, log_time_ns, data in any_reader.messages(connections=connections):
+        payloads: list[bytes] = []
+        for _, log_time_ns, data in any_reader.messages(connections=connections):
             times.append(log_time_ns)
-            rows.append(getter(deserialize(data, connection.msgtype)))
-    if single:
-        transposed: Sequence[Sequence[Any]] = [rows]
-    else:
-        transposed = list(zip(*rows, strict=True)) if rows else [[] for _ in wanted]
-    columns = {name: _column(values, available[name].dtype) for name, values in zip(wanted, transposed, strict=True)}
+            payloads.append(data)
+        columns = _decode(type_name, store, payloads, wanted, available)
     return TopicTable(topic, type_name, np.asarray(times, dtype=np.int64), columns)
 
 
