@@ -1,0 +1,125 @@
+"""One scenario being run, a control step at a time: the loop the dynamics node and the headless runner share.
+
+The run owns the configuration (which payload events replace), the motion state and the step counter.
+Step ``k`` (1-based) integrates from ``(k - 1) * control_step`` to ``k * control_step`` (the last step ends
+at the scenario's duration) with the command for step ``k`` held; payload events whose trigger falls
+inside the step are applied at their exact instants and the integration goes on from there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+from tether_ros.core.build import RunSetup
+from tether_ros.core.control import ControlInputs
+from tether_ros.core.integrator import StepStatus, advance
+from tether_ros.core.model import Configuration
+from tether_ros.core.outputs import TetherOutputs, derived_outputs
+from tether_ros.core.state import Controls, MotionState
+
+
+class RunStatus(StrEnum):
+    RUNNING = "running"
+    COMPLETED = "completed"
+    """Every control step of the scenario was integrated."""
+    END_STOP = "end_stop"
+    """The facility reached an axial end stop; the simulator never integrates past one."""
+
+
+class RunFinishedError(RuntimeError):
+    """A step was asked of a run that has already ended."""
+
+
+@dataclass(frozen=True)
+class StepReport:
+    step: int
+    """The control step that ended here."""
+    time_ns: int
+    """Simulation time at the end of the step."""
+    outputs: TetherOutputs
+    status: RunStatus
+    nfev: int
+    """Right-hand-side evaluations spent on the step."""
+
+
+@dataclass
+class Run:
+    setup: RunSetup
+    configuration: Configuration = field(init=False)
+    state: MotionState = field(init=False)
+    step: int = 0
+    status: RunStatus = RunStatus.RUNNING
+    nfev: int = 0
+    controls: Controls = field(default_factory=Controls)
+
+    def __post_init__(self) -> None:
+        self.configuration = self.setup.configuration
+        self.state = self.setup.initial_state
+
+    @property
+    def step_count(self) -> int:
+        return self.setup.step_count
+
+    @property
+    def control_step_ns(self) -> int:
+        return round(self.setup.scenario.control_step * 1e9)
+
+    def step_end_ns(self, step: int) -> int:
+        """ns, the end of control step ``step`` (exact multiples of the control step, capped at the duration)."""
+        return min(step * self.control_step_ns, round(self.setup.scenario.duration * 1e9))
+
+    @property
+    def time_ns(self) -> int:
+        return self.step_end_ns(self.step)
+
+    def outputs(self) -> TetherOutputs:
+        return derived_outputs(self.configuration, self.state, self.controls)
+
+    def control_inputs(self) -> ControlInputs:
+        return control_inputs(self.configuration, self.state)
+
+    def advance(self, controls: Controls) -> StepReport:
+        """Integrate the next control step with ``controls`` held."""
+        if self.status is not RunStatus.RUNNING:
+            raise RunFinishedError(f"the run has ended ({self.status.value}) at step {self.step}")
+        target_s = self.step_end_ns(self.step + 1) / 1e9
+        spent = 0
+        while self.state.time < target_s:
+            result = advance(
+                self.configuration, self.state, controls, target_s - self.state.time, settings=self.setup.integrator
+            )
+            spent += result.nfev
+            self.state = result.state
+            if result.status is StepStatus.END_STOP:
+                self.status = RunStatus.END_STOP
+                break
+        self.controls = controls
+        self.step += 1
+        self.nfev += spent
+        if self.status is RunStatus.RUNNING and self.step >= self.step_count:
+            self.status = RunStatus.COMPLETED
+        return StepReport(self.step, self.time_ns, self.outputs(), self.status, spent)
+
+
+def control_inputs(configuration: Configuration, state: MotionState) -> ControlInputs:
+    """What the controller measures, from the configuration it knows and the state it is sent."""
+    mass = configuration.mass
+    reaction = configuration.model.motor_reaction.value
+    motor_rate = {
+        "inertial": state.spin_rate,
+        "lvlh": state.psi_dot,
+        "outrigger": state.psi_dot - state.beta_dot,
+    }[reaction]
+    facility_mass = configuration.total_mass - mass.carried_mass
+    return ControlInputs(
+        spin_rate=state.spin_rate,
+        motor_rate=motor_rate,
+        spin_inertia=mass.second_moment_about_facility(state.z) + mass.spin_inertia,
+        z=state.z,
+        z_dot=state.z_dot,
+        facility_mass=facility_mass,
+        carried_mass=mass.carried_mass,
+        carried_first_moment=mass.first_moment,
+        tip_radius=configuration.half_length - state.z,
+    )

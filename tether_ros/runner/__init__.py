@@ -1,0 +1,1 @@
+"""Running a scenario: in one process on the core alone (headless) or as ROS 2 processes."""

@@ -1,0 +1,128 @@
+"""Headless mode: the whole scenario in one process on the core, no DDS, into a bag of the same topics.
+
+It follows the lockstep protocol of the nodes exactly, so a headless bag decodes to the same state
+messages as one recorded through DDS: at each step boundary the state and orbit of step ``k`` are
+written (and ``/clock``), then the controller's command for step ``k + 1``, stamped at the same instant.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tether_ros import convert, topics
+from tether_ros.bags.errors import BagExistsError
+from tether_ros.bags.types import serialize
+from tether_ros.bags.writer import BagWriter, WriterOptions
+from tether_ros.core.build import build_run
+from tether_ros.core.control import Controller
+from tether_ros.core.run import Run, RunStatus
+from tether_ros.core.scenario import Scenario, scenario_to_yaml
+from tether_ros.core.state import Controls
+from tether_ros.runner.progress import Progress
+
+SCENARIO_KEY = "tether_ros.scenario"
+SCENARIO_NAME_KEY = "tether_ros.scenario_name"
+RUN_MODE_KEY = "tether_ros.mode"
+RUN_STATUS_KEY = "tether_ros.status"
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    bag_dir: Path
+    status: RunStatus
+    steps: int
+    simulated_s: float
+    wall_s: float
+    nfev: int
+    events: int
+    message_count: int
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.simulated_s / self.wall_s if self.wall_s > 0 else float("inf")
+
+
+def writer_options(scenario: Scenario, mode: str) -> WriterOptions:
+    record = scenario.record
+    return WriterOptions(
+        compression=record.compression,
+        max_file_size_bytes=int(record.split_size or 0),
+        max_file_duration_ns=round((record.split_duration or 0.0) * 1e9),
+        custom_data={
+            SCENARIO_KEY: scenario_to_yaml(scenario),
+            SCENARIO_NAME_KEY: scenario.name,
+            RUN_MODE_KEY: mode,
+        },
+    )
+
+
+def recorded_topics(scenario: Scenario) -> tuple[topics.Topic, ...]:
+    wanted = scenario.record.topics
+    return tuple(topic for topic in topics.ALL_TOPICS if wanted == "all" or topic.name in wanted)
+
+
+class _Recorder:
+    """Serialises message fields with rosbags and writes them, skipping topics the scenario leaves out."""
+
+    def __init__(self, bag: BagWriter, scenario: Scenario) -> None:
+        self.bag = bag
+        self.topics = {topic.name: topic for topic in recorded_topics(scenario)}
+        for topic in self.topics.values():
+            bag.add_topic(topic.name, topic.type_name, [topic.qos])
+
+    def write(self, topic: topics.Topic, fields: dict[str, Any], log_time_ns: int) -> None:
+        if topic.name not in self.topics:
+            return
+        message = convert.build_rosbags(topic.type_name, fields)
+        stamp = fields.get("header", {}).get("stamp")
+        publish_ns = log_time_ns if stamp is None else stamp["sec"] * 1_000_000_000 + stamp["nanosec"]
+        self.bag.write(topic.name, serialize(message, topic.type_name), log_time_ns, publish_ns)
+
+
+def _publish_state(recorder: _Recorder, run: Run, time_ns: int) -> None:
+    outputs = run.outputs()
+    recorder.write(topics.CLOCK, convert.clock_fields(time_ns), time_ns)
+    recorder.write(topics.STATE, convert.state_fields(outputs, run.step, time_ns), time_ns)
+    for elements in (outputs.com_orbit, outputs.facility_orbit):
+        recorder.write(topics.ORBIT, convert.orbit_fields(elements, time_ns), time_ns)
+    if run.step % run.setup.scenario.publish.markers_every == 0:
+        recorder.write(topics.MARKERS, convert.marker_fields(outputs, time_ns), time_ns)
+
+
+def run_headless(scenario: Scenario, output: Path | str, progress: Progress | None = None) -> RunSummary:
+    """Run ``scenario`` to its end (or an end stop) and write the bag ``output``; refuses an existing bag."""
+    output = Path(output)
+    if output.exists():
+        raise BagExistsError(output)
+    setup = build_run(scenario)
+    run = Run(setup)
+    controller = Controller(setup.controller)
+    started = time.monotonic()
+    bag = BagWriter(output, writer_options(scenario, "headless"))
+    with bag:
+        recorder = _Recorder(bag, scenario)
+        _publish_state(recorder, run, 0)
+        while run.status is RunStatus.RUNNING:
+            time_ns = run.time_ns
+            command = controller.command(run.control_inputs(), scenario.control_step)
+            recorder.write(topics.COMMAND, convert.command_fields(command, run.step + 1, time_ns), time_ns)
+            report = run.advance(Controls(command.motor_torque, command.axial_force))
+            _publish_state(recorder, run, report.time_ns)
+            if progress is not None:
+                progress.update(report.time_ns / 1e9, 0)
+        bag.set_custom_data(RUN_STATUS_KEY, run.status.value)
+    if progress is not None:
+        progress.finish(run.time_ns / 1e9, 0)
+    return RunSummary(
+        bag_dir=output,
+        status=run.status,
+        steps=run.step,
+        simulated_s=run.time_ns / 1e9,
+        wall_s=time.monotonic() - started,
+        nfev=run.nfev,
+        events=0,
+        message_count=bag.message_count,
+    )

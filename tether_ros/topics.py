@@ -1,0 +1,38 @@
+"""The project's topics: name, message type and the QoS their publishers offer (ROS-free).
+
+One table serves the nodes (which turn a profile into an rclpy ``QoSProfile``), the headless runner and
+the recorder (which write the same profiles into the bag). Every topic is reliable so that nothing
+published is lost; the event topics are transient local so a late subscriber still gets them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from tether_ros.bags import topics as names
+from tether_ros.bags.qos import QosProfile
+
+STREAM_DEPTH = 1000
+"""Keep-last depth of the per-step streams: deep enough that a recorder never falls that far behind."""
+
+
+@dataclass(frozen=True)
+class Topic:
+    name: str
+    type_name: str
+    qos: QosProfile
+
+
+_STREAM = QosProfile(depth=STREAM_DEPTH)
+_LATCHED = QosProfile(depth=STREAM_DEPTH, durability="transient_local")
+
+CLOCK = Topic(names.CLOCK, "rosgraph_msgs/msg/Clock", _STREAM)
+STATE = Topic(names.STATE, "tether_msgs/msg/TetherState", _STREAM)
+ORBIT = Topic(names.ORBIT, "tether_msgs/msg/OrbitElements", _STREAM)
+COMMAND = Topic(names.COMMAND, "tether_msgs/msg/TetherCommand", _STREAM)
+EVENT_REQUESTS = Topic(names.EVENT_REQUESTS, "tether_msgs/msg/PayloadEventRequest", _LATCHED)
+EVENTS = Topic(names.EVENTS, "tether_msgs/msg/PayloadEventReport", _LATCHED)
+RELEASED = Topic(names.RELEASED, "tether_msgs/msg/ReleasedBody", _STREAM)
+MARKERS = Topic(names.MARKERS, "visualization_msgs/msg/MarkerArray", QosProfile(depth=10))
+
+ALL_TOPICS = (CLOCK, STATE, ORBIT, COMMAND, EVENT_REQUESTS, EVENTS, RELEASED, MARKERS)
