@@ -20,6 +20,7 @@ from typing import Any
 import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.utilities import try_shutdown
 
 from tests.ros.message_samples import flatten, message_class, message_type_names, sample_message
 
@@ -79,7 +80,7 @@ def main() -> int:
         return role(node, args.type_names or message_type_names(), args.topic_prefix, args.timeout_s)
     finally:
         node.destroy_node()
-        rclpy.try_shutdown()
+        try_shutdown()
 
 
 if __name__ == "__main__":
