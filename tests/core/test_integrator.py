@@ -1,0 +1,174 @@
+"""The stepping API: zero-order-hold steps, end stops, triggers, samples, counters and refusals."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from tether_ros.core.errors import ControlLimitError, IntegratorSettingsError, StateValueError, TriggerParameterError
+from tether_ros.core.integrator import IntegratorSettings, StepStatus, advance
+from tether_ros.core.kinematics import com_position, com_velocity
+from tether_ros.core.model import ActuatorLimits, Configuration, MotorReaction
+from tether_ros.core.simulation import simulate
+from tether_ros.core.state import Controls, StateLayout
+from tether_ros.core.triggers import AlignmentTrigger, ConditionTrigger, PerigeeTrigger, TimeTrigger
+
+from tests.core.cases import cartmell_config, hanging_state, s4_state
+
+Z_MAX = 5000.0
+
+
+def axial_config() -> Configuration:
+    return cartmell_config(axial_drive=True, end2_payload=100.0, z_max=Z_MAX, reaction=MotorReaction.INERTIAL)
+
+
+def test_a_completed_step_reports_its_counters() -> None:
+    result = advance(cartmell_config(), s4_state(), Controls(motor_torque=5e6), 600.0)
+    assert result.status is StepStatus.COMPLETED
+    assert result.state.time == pytest.approx(600.0, abs=1e-12)
+    assert result.nfev > 12 * result.steps > 0
+    assert result.njev == 0
+
+
+def test_ten_control_steps_reproduce_one_long_step_with_the_same_held_controls() -> None:
+    config = cartmell_config()
+    long = advance(config, s4_state(), Controls(motor_torque=5e6), 1000.0).state
+    chained = simulate(config, s4_state(), Controls(motor_torque=5e6), 1000.0, control_step=100.0)
+    assert chained.control_steps == 10
+    layout = StateLayout.of(config)
+    np.testing.assert_allclose(layout.pack(chained.final), layout.pack(long), rtol=1e-9, atol=1e-6)
+
+
+def test_step_stops_exactly_at_the_end_stop_and_never_passes_it() -> None:
+    config = axial_config()
+    start = hanging_state(config)
+    result = advance(config, start, Controls(axial_force=-500.0), 5000.0, sample_times=np.arange(1.0, 5000.0).tolist())
+    assert result.status is StepStatus.END_STOP
+    assert result.end_stop == -1
+    assert result.state.z == -Z_MAX
+    assert result.state.time < 5000.0
+    assert result.state.z_dot < 0.0
+    assert min(sample.z for sample in result.samples) >= -Z_MAX
+    assert all(sample.time <= result.state.time for sample in result.samples)
+
+
+def test_a_facility_at_the_end_stop_moving_outwards_stops_without_integrating() -> None:
+    config = axial_config()
+    start = replace(hanging_state(config), z=Z_MAX, z_dot=0.1)
+    result = advance(config, start, Controls(), 10.0)
+    assert result.status is StepStatus.END_STOP
+    assert result.end_stop == 1
+    assert result.nfev == 0
+    assert result.state == start
+
+
+def test_a_facility_at_the_end_stop_moving_inwards_integrates_normally() -> None:
+    config = axial_config()
+    start = replace(hanging_state(config), z=Z_MAX, z_dot=-1.0)
+    result = advance(config, start, Controls(), 10.0)
+    assert result.status is StepStatus.COMPLETED
+    assert result.state.z < Z_MAX
+
+
+def test_time_trigger_inside_the_step_stops_exactly_at_its_time() -> None:
+    trigger = TimeTrigger(time=123.456)
+    result = advance(cartmell_config(), s4_state(), Controls(), 600.0, triggers=[trigger])
+    assert result.status is StepStatus.TRIGGERED
+    assert result.trigger == trigger
+    assert result.state.time == 123.456
+
+
+def test_time_trigger_already_due_fires_without_integrating() -> None:
+    result = advance(cartmell_config(), s4_state(), Controls(), 600.0, triggers=[TimeTrigger(time=0.0)])
+    assert result.status is StepStatus.TRIGGERED
+    assert result.nfev == 0
+
+
+def test_perigee_trigger_fires_where_the_com_radial_velocity_vanishes() -> None:
+    config = cartmell_config(axial_drive=True, end2_payload=500.0)
+    start = replace(s4_state(), psi_dot=0.01)
+    result = advance(config, start, Controls(), 20_000.0, triggers=[PerigeeTrigger(after=0.0)])
+    assert result.status is StepStatus.TRIGGERED
+    position, velocity = com_position(config, result.state), com_velocity(config, result.state)
+    radial_velocity = float(position @ velocity) / float(np.linalg.norm(position))
+    assert abs(radial_velocity) < 1e-6
+    assert 5000.0 < result.state.time < 20_000.0
+
+
+@pytest.mark.parametrize(("end1_up", "multiple"), [(True, 0.0), (False, 1.0)])
+def test_alignment_trigger_stops_with_psi_a_multiple_of_pi(end1_up: bool, multiple: float) -> None:
+    start = replace(s4_state(), psi=0.3, psi_dot=0.02)
+    trigger = AlignmentTrigger(end1_up=end1_up, after=10.0)
+    result = advance(cartmell_config(), start, Controls(), 2000.0, triggers=[trigger])
+    assert result.status is StepStatus.TRIGGERED
+    turns = (result.state.psi - multiple * math.pi) / (2.0 * math.pi)
+    assert abs(turns - round(turns)) * 2.0 * math.pi < 1e-9
+    assert result.state.time > 10.0
+
+
+def test_a_trigger_armed_at_its_own_root_waits_for_the_next_one() -> None:
+    start = replace(s4_state(), psi=0.0, psi_dot=0.02)
+    result = advance(cartmell_config(), start, Controls(), 2000.0, triggers=[AlignmentTrigger(end1_up=True)])
+    assert result.state.psi == pytest.approx(2.0 * math.pi, abs=1e-9)
+
+
+def test_condition_trigger_fires_when_its_function_crosses_zero() -> None:
+    trigger = ConditionTrigger(condition=lambda state: state.r - 7_000_000.0, direction=1)
+    result = advance(cartmell_config(), s4_state(), Controls(), 5000.0, triggers=[trigger])
+    assert result.status is StepStatus.TRIGGERED
+    assert result.state.r == pytest.approx(7_000_000.0, abs=1e-6)
+
+
+def test_samples_come_from_the_dense_output_at_the_requested_times() -> None:
+    config = cartmell_config()
+    times = [100.0, 250.0, 599.0]
+    result = advance(config, s4_state(), Controls(), 600.0, sample_times=times)
+    assert [sample.time for sample in result.samples] == times
+    direct = advance(config, s4_state(), Controls(), 250.0).state
+    assert result.samples[1].r == pytest.approx(direct.r, rel=1e-9)
+
+
+def test_commands_beyond_the_actuator_limits_are_refused() -> None:
+    limited = cartmell_config()
+    model = replace(limited.model, limits=ActuatorLimits(tau_max=1e6, power_max=1e3, force_max=10.0))
+    config = replace(limited, model=model)
+    with pytest.raises(ControlLimitError, match="motor_torque"):
+        advance(config, s4_state(), Controls(motor_torque=2e6), 1.0)
+    spinning = replace(s4_state(), psi_dot=0.01)
+    with pytest.raises(ControlLimitError, match="power_max"):
+        advance(config, spinning, Controls(motor_torque=1e6), 1.0)
+    with pytest.raises(ControlLimitError, match="axial_force"):
+        advance(config, s4_state(), Controls(axial_force=11.0), 1.0)
+
+
+@pytest.mark.parametrize(
+    ("changes", "parameter"),
+    [({"method": "Euler"}, "integrator.method"), ({"rtol": 0.0}, "integrator.rtol"),
+     ({"atol": math.nan}, "integrator.atol"), ({"max_step": -1.0}, "integrator.max_step")],
+)
+def test_bad_integrator_settings_raise_naming_the_setting(changes: dict[str, object], parameter: str) -> None:
+    with pytest.raises(IntegratorSettingsError) as error:
+        IntegratorSettings(**changes)  # type: ignore[arg-type]
+    assert error.value.parameter == parameter
+
+
+def test_bad_step_inputs_are_refused() -> None:
+    with pytest.raises(StateValueError, match="dt"):
+        advance(cartmell_config(), s4_state(), Controls(), 0.0)
+    with pytest.raises(StateValueError, match="z_dot"):
+        advance(cartmell_config(), replace(s4_state(), z_dot=1.0), Controls(), 1.0)
+    with pytest.raises(StateValueError, match="motor_torque"):
+        Controls(motor_torque=math.inf)
+    with pytest.raises(TriggerParameterError, match="direction"):
+        ConditionTrigger(condition=lambda state: state.r, direction=2)
+
+
+def test_implicit_methods_report_jacobian_counters() -> None:
+    settings = IntegratorSettings(method="Radau", rtol=1e-8, atol=1e-10)
+    result = advance(cartmell_config(), s4_state(), Controls(), 100.0, settings=settings)
+    assert result.status is StepStatus.COMPLETED
+    assert result.njev > 0
+    assert result.nlu > 0
