@@ -76,15 +76,16 @@ def elements_from_state(mu: float, position: FloatArray, velocity: FloatArray, b
     direction = 1.0 if momentum >= 0.0 else -1.0
     perigee_angle = position_angle - direction * true_anomaly
     bound = energy < 0.0
+    semi_major_axis = -mu / (2.0 * energy) if energy != 0.0 else math.inf
     return OrbitElements(
         body=body,
-        semi_major_axis=-mu / (2.0 * energy) if energy != 0.0 else math.inf,
+        semi_major_axis=semi_major_axis,
         eccentricity=eccentricity,
         argument_of_perigee=perigee_angle % (2.0 * math.pi),
         true_anomaly=true_anomaly % (2.0 * math.pi),
         perigee_radius=semi_latus / (1.0 + eccentricity),
-        apogee_radius=semi_latus / (1.0 - eccentricity) if bound else math.inf,
-        period=2.0 * math.pi * math.sqrt((-mu / (2.0 * energy)) ** 3 / mu) if bound else math.inf,
+        apogee_radius=semi_major_axis * (1.0 + eccentricity) if bound else math.inf,
+        period=2.0 * math.pi * math.sqrt(semi_major_axis**3 / mu) if bound else math.inf,
         specific_energy=energy,
         c3=2.0 * energy,
         escape=not bound,
