@@ -61,7 +61,7 @@ def test_s3_motorised_circular_energy_rises_by_the_motor_work() -> None:
     gained = energies(config, trajectory.final)[2] - energies(config, start)[2]
     assert abs(gained - trajectory.final.motor_work) / abs(energies(config, start)[2]) < 1e-10
     # Published "about 2 GJ" (002 Fig. 4e) comes with paper 002's sub-span inertia m l^2/4 (its Eq. 1
-    # lumps each sub-span at its midpoint); the exact rod inertia m l^2/3 gives 1.58 GJ. Within 25 %.
+    # lumps each sub-span at its midpoint: 1.81 GJ here); the rod's m l^2/3 gives 1.58 GJ. Within 25 %.
     assert gained == pytest.approx(2.0 * GJ, rel=0.25)
 
 
