@@ -39,6 +39,8 @@ setup(
     entry_points={
         "console_scripts": [
             "tether = tether_ros.cli.main:main",
+            "recorder = tether_ros.nodes.recorder:main",
+            "player = tether_ros.nodes.player:main",
         ],
     },
 )
