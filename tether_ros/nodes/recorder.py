@@ -1,0 +1,280 @@
+"""Recorder node: writes topics (all by default) into a rosbag2 MCAP bag, as ``ros2 bag record``.
+
+It subscribes with ``raw=True`` and writes the CDR bytes unchanged. Topics are discovered
+periodically; each is subscribed with the QoS rosbag2 would request (reliable and transient
+local only when every publisher offers them, so latched messages published before the recorder
+started are recorded too), and the publishers' offered profiles are stored in the bag.
+
+Times: log time is the receive time in simulation time, i.e. the latest ``/clock`` received
+(``time_source: system`` uses the wall clock instead); publish time is the message's header
+stamp, or its log time when it has none. SIGINT and SIGTERM close the bag properly after
+taking what is already queued.
+
+    ros2 run tether_ros recorder --ros-args -p output:=bags/run1 -p topics:="[/clock, /tether/state]"
+"""
+
+from __future__ import annotations
+
+import importlib
+import signal
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # type: ignore[import-untyped]
+from rclpy.exceptions import ParameterUninitializedException
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import try_shutdown
+
+from tether_ros.bags.errors import BagError
+from tether_ros.bags.metadata import SCENARIO_KEY, SCENARIO_NAME_KEY
+from tether_ros.bags.rclpy_qos import from_rclpy, subscription_for_offers
+from tether_ros.bags.stamps import leading_time_ns, starts_with_time
+from tether_ros.bags.types import project_typestore
+from tether_ros.bags.writer import COMPRESSIONS, DEFAULT_CHUNK_SIZE_BYTES, BagWriter, WriterOptions
+
+NODE_NAME = "recorder"
+CLOCK_TOPIC = "/clock"
+DEFAULT_EXCLUDED = ["/rosout", "/parameter_events"]
+TIME_SOURCES = ("clock", "system")
+NANOSECONDS_PER_SECOND = 1_000_000_000
+SPIN_TIMEOUT_S = 0.1  # how long a stop request may wait for the spin loop
+DRAIN_STEP_S = 0.05
+DRAIN_LIMIT_S = 2.0  # after a stop request, take queued messages for at most this long
+
+
+def default_output() -> str:
+    return f"bags/recording_{time.strftime('%Y_%m_%d-%H_%M_%S')}"
+
+
+def message_class(type_name: str) -> type | None:
+    """The generated Python class of ``pkg/msg/Type``, or None if it is not installed."""
+    package, _, name = type_name.partition("/msg/")
+    try:
+        module = importlib.import_module(f"{package}.msg")
+    except ImportError:
+        return None
+    found = getattr(module, name, None)
+    return found if isinstance(found, type) else None
+
+
+@dataclass(frozen=True)
+class RecorderSettings:
+    output: Path
+    topics: tuple[str, ...]  # empty: every topic
+    exclude: tuple[str, ...]
+    time_source: str
+    queue_depth: int
+    discovery_period_s: float
+    flush_period_s: float
+    writer: WriterOptions
+
+    def wants(self, topic: str) -> bool:
+        return topic not in self.exclude and (not self.topics or topic in self.topics)
+
+
+class Recorder(Node):
+    """The recorder node; :meth:`close` must be called to finish the bag."""
+
+    def __init__(self, **node_options: Any) -> None:
+        super().__init__(NODE_NAME, **node_options)
+        self.settings = self._declare_settings()
+        self._writer = BagWriter(self.settings.output, self.settings.writer)
+        self._store_scenario()
+        self._writer.open()
+        self._subscribed: dict[str, Any] = {}
+        self._ignored: set[str] = set()
+        self._clock_ns = 0
+        self._discover()
+        self.create_timer(self.settings.discovery_period_s, self._discover)
+        if self.settings.flush_period_s > 0:
+            self.create_timer(self.settings.flush_period_s, self._writer.flush)
+        self.get_logger().info(f"recording into {self.settings.output}")
+
+    # ------------------------------------------------------------------ parameters
+    def _declare(self, name: str, default: Any, description: str, **limits: Any) -> Any:
+        descriptor = ParameterDescriptor(description=description, read_only=True, **limits)
+        return self.declare_parameter(name, default, descriptor).value
+
+    def _declare_list(self, name: str, default: Sequence[str], description: str) -> tuple[str, ...]:
+        descriptor = ParameterDescriptor(description=description, read_only=True)
+        if default:
+            return tuple(self.declare_parameter(name, list(default), descriptor).value)
+        self.declare_parameter(name, Parameter.Type.STRING_ARRAY, descriptor)
+        try:
+            return tuple(self.get_parameter(name).value)
+        except ParameterUninitializedException:
+            return ()
+
+    def _declare_settings(self) -> RecorderSettings:
+        non_negative = [FloatingPointRange(from_value=0.0, to_value=1e9)]
+        output = self._declare("output", "", "bag directory to create (default: bags/recording_<date-time>)")
+        topics = self._declare_list("topics", (), "topics to record (default: every topic)")
+        exclude = self._declare_list("exclude", DEFAULT_EXCLUDED, "topics never recorded")
+        time_source = self._declare(
+            "time_source", "clock", "log time: 'clock' (latest /clock received) or 'system' (wall clock)"
+        )
+        if time_source not in TIME_SOURCES:
+            raise BagError(f"parameter time_source must be one of {', '.join(TIME_SOURCES)}, got {time_source!r}")
+        writer = WriterOptions(
+            chunk_size_bytes=self._declare(
+                "chunk_size_bytes",
+                DEFAULT_CHUNK_SIZE_BYTES,
+                "MCAP chunk size; at most one chunk is lost if the recorder is killed",
+                integer_range=[IntegerRange(from_value=1, to_value=2**31 - 1)],
+            ),
+            compression=self._declare("compression", "none", f"chunk compression: {', '.join(COMPRESSIONS)}"),
+            max_file_size_bytes=self._declare(
+                "max_file_size_bytes",
+                0,
+                "split into a new file at this size (0: no split)",
+                integer_range=[IntegerRange(from_value=0, to_value=2**62)],
+            ),
+            max_file_duration_ns=round(
+                self._declare(
+                    "max_file_duration_s",
+                    0.0,
+                    "split into a new file after this much log time (0: no split)",
+                    floating_point_range=non_negative,
+                )
+                * NANOSECONDS_PER_SECOND
+            ),
+        )
+        return RecorderSettings(
+            output=Path(output or default_output()),
+            topics=topics,
+            exclude=exclude,
+            time_source=time_source,
+            queue_depth=self._declare(
+                "queue_depth",
+                1000,
+                "subscription depth (keep last): messages held while the recorder is busy",
+                integer_range=[IntegerRange(from_value=1, to_value=1_000_000)],
+            ),
+            discovery_period_s=self._declare(
+                "discovery_period_s",
+                0.2,
+                "how often to look for new topics",
+                floating_point_range=[FloatingPointRange(from_value=0.01, to_value=60.0)],
+            ),
+            flush_period_s=self._declare(
+                "flush_period_s",
+                1.0,
+                "write the chunk in progress at least this often (0: only when full)",
+                floating_point_range=non_negative,
+            ),
+            writer=writer,
+        )
+
+    def _store_scenario(self) -> None:
+        name = self._declare("scenario_name", "", "name of the scenario, stored in the bag's custom_data")
+        path = self._declare("scenario_file", "", "scenario YAML file whose text is stored in custom_data")
+        if name:
+            self._writer.set_custom_data(SCENARIO_NAME_KEY, name)
+        if path:
+            self._writer.set_custom_data(SCENARIO_KEY, Path(path).read_text("utf-8"))
+
+    # ------------------------------------------------------------------ recording
+    @property
+    def message_count(self) -> int:
+        return self._writer.message_count
+
+    def _ignore(self, topic: str, reason: str) -> None:
+        self._ignored.add(topic)
+        self.get_logger().warning(f"not recording {topic}: {reason}")
+
+    def _discover(self) -> None:
+        store = project_typestore()
+        for topic, type_names in self.get_topic_names_and_types():
+            record = self.settings.wants(topic)
+            if topic in self._subscribed or topic in self._ignored or not (record or topic == CLOCK_TOPIC):
+                continue
+            if len(type_names) != 1:
+                self._ignore(topic, f"published with several types {', '.join(type_names)}")
+                continue
+            type_name = type_names[0]
+            cls = message_class(type_name)
+            if type_name not in store.fielddefs or cls is None:
+                self._ignore(topic, f"type {type_name} is unknown here")
+                continue
+            offers = [from_rclpy(info.qos_profile) for info in self.get_publishers_info_by_topic(topic)]
+            if not offers:
+                continue  # only subscribers so far: wait for a publisher to know its QoS
+            if record:
+                self._writer.add_topic(topic, type_name, offers)
+            qos = subscription_for_offers(offers, self.settings.queue_depth)
+            callback = self._callback(topic, type_name, record)
+            self._subscribed[topic] = self.create_subscription(cls, topic, callback, qos, raw=True)
+            if record:
+                self.get_logger().info(f"recording {topic} ({type_name})")
+
+    def _callback(self, topic: str, type_name: str, record: bool) -> Callable[[bytes], None]:
+        is_clock = topic == CLOCK_TOPIC
+        stamped = starts_with_time(type_name)
+        system_time = self.settings.time_source == "system"
+        writer = self._writer
+
+        def on_message(data: bytes) -> None:
+            stamp = leading_time_ns(data) if stamped else None
+            if is_clock and stamp is not None:
+                self._clock_ns = max(stamp, 0)
+            if record:
+                log_time = time.time_ns() if system_time else self._clock_ns
+                writer.write(topic, data, log_time, log_time if stamp is None or stamp < 0 else stamp)
+
+        return on_message
+
+    def drain(self, executor: SingleThreadedExecutor) -> None:
+        """Take messages already queued, until none arrives for one step (or a time limit)."""
+        deadline = time.monotonic() + DRAIN_LIMIT_S
+        while time.monotonic() < deadline:
+            before = self.message_count
+            executor.spin_once(timeout_sec=DRAIN_STEP_S)
+            if self.message_count == before:
+                break
+
+    def close(self) -> None:
+        metadata = self._writer.close()
+        self.get_logger().info(f"closed {self.settings.output}: {metadata.message_count} messages")
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run tether_ros recorder``."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+
+    def request_stop(signum: int, frame: FrameType | None) -> None:
+        del signum, frame
+        stop.set()
+
+    signal.signal(signal.SIGINT, request_stop)
+    signal.signal(signal.SIGTERM, request_stop)
+    recorder: Recorder | None = None
+    try:
+        recorder = Recorder()
+        executor = SingleThreadedExecutor()
+        executor.add_node(recorder)
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=SPIN_TIMEOUT_S)
+        recorder.drain(executor)
+    except (BagError, OSError) as error:
+        print(f"recorder: error: {error}", flush=True)
+        return 1
+    finally:
+        if recorder is not None:
+            recorder.close()
+            recorder.destroy_node()
+        try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
