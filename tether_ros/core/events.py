@@ -1,0 +1,297 @@
+"""Payload events (physics.md section 7): capture, loss and release at the tether ends, end-stop contact.
+
+A capture is perfectly plastic: with ``J_i`` the Jacobian of end ``i``'s position and ``M+`` the mass
+matrix with the payloads added, ``M+ qdot+ = M- qdot- + sum m_p J_i^T v_p`` over the active
+coordinates (z's row and column drop out while it is held). This conserves linear momentum and
+angular momentum about Earth's centre, and never creates energy. A loss or release keeps ``q`` and
+``qdot``; the departing mass leaves with its end's velocity plus an optional separation velocity
+(given by the departing body's own means: nothing recoils on the tether).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from enum import IntEnum
+
+import numpy as np
+
+from tether_ros.core.dynamics import active_indices, kinetic_energy, mass_matrix
+from tether_ros.core.errors import EventRefusedError
+from tether_ros.core.kinematics import (
+    com_position,
+    com_velocity,
+    end_material_coordinate,
+    end_position,
+    end_velocity,
+    facility_position,
+    facility_velocity,
+    material_point_jacobian,
+)
+from tether_ros.core.model import Configuration, EndBody
+from tether_ros.core.orbits import OrbitElements, elements_from_state
+from tether_ros.core.released import ReleasedBody
+from tether_ros.core.state import MotionState
+from tether_ros.core.tether import FloatArray
+from tether_ros.core.velocities import PayloadVelocity, payload_velocity
+
+Vector3 = tuple[float, float, float]
+BOTH_ENDS = 3
+"""``EventReport.end`` for a group that acts on both ends (as in ``PayloadEventReport.msg``)."""
+
+
+class EventKind(IntEnum):
+    """``PayloadEventRequest.KIND_*``."""
+
+    CAPTURE = 0
+    LOSS = 1
+    RELEASE = 2
+
+
+def _check_end(end: object) -> int:
+    if isinstance(end, bool) or end not in (1, 2):
+        raise EventRefusedError("end", f"must be 1 or 2, not {end!r}")
+    return int(end)
+
+
+@dataclass(frozen=True)
+class Capture:
+    """Capture of a payload of ``mass`` [kg] at ``end``, arriving with ``velocity``."""
+
+    end: int
+    mass: float
+    velocity: PayloadVelocity
+    add_mass: bool = False
+    """Allow capture onto an end that already holds a payload (the masses add)."""
+
+    def __post_init__(self) -> None:
+        _check_end(self.end)
+        if not (math.isfinite(self.mass) and self.mass > 0.0):
+            raise EventRefusedError("mass", f"a captured mass must be finite and > 0, not {self.mass!r}")
+
+
+@dataclass(frozen=True)
+class Release:
+    """Loss or release of ``mass`` [kg] or ``fraction`` of the payload at ``end``.
+
+    The mass comes off the payload first, then off the capture equipment (a whole end body may go).
+    """
+
+    end: int
+    mass: float | None = None
+    fraction: float | None = None
+    separation_velocity: tuple[float, float] = (0.0, 0.0)
+    """m/s, added to the departing body's velocity (frame "eci")."""
+    kind: EventKind = EventKind.RELEASE
+
+    def __post_init__(self) -> None:
+        _check_end(self.end)
+        if (self.mass is None) == (self.fraction is None):
+            raise EventRefusedError("mass", "give exactly one of mass and fraction")
+        if self.mass is not None and not (math.isfinite(self.mass) and self.mass > 0.0):
+            raise EventRefusedError("mass", f"must be finite and > 0, not {self.mass!r}")
+        if self.fraction is not None and not (0.0 < self.fraction <= 1.0):
+            raise EventRefusedError("fraction", f"must be in (0, 1], not {self.fraction!r}")
+        if len(self.separation_velocity) != 2 or not all(math.isfinite(v) for v in self.separation_velocity):
+            raise EventRefusedError("separation_velocity", f"needs two finite numbers: {self.separation_velocity!r}")
+        if self.kind is EventKind.CAPTURE:
+            raise EventRefusedError("kind", "a release is a LOSS or a RELEASE")
+
+    def removed_mass(self, body: EndBody) -> float:
+        """kg taken from ``body``; refuses more than the body holds."""
+        removed = self.mass if self.mass is not None else body.payload_mass * (self.fraction or 0.0)
+        if removed <= 0.0:
+            raise EventRefusedError("fraction", f"end {self.end} holds no payload to lose")
+        if removed > body.mass * (1.0 + 1e-12):
+            raise EventRefusedError("mass", f"{removed} kg is more than the {body.mass} kg at end {self.end}")
+        return min(removed, body.mass)
+
+
+@dataclass(frozen=True)
+class EventReport:
+    """What an event did; fields map 1:1 onto ``PayloadEventReport.msg`` (without the header)."""
+
+    id: str
+    kind: EventKind
+    end: int
+    """1, 2, or 3 for both ends."""
+    time: float
+    mass_change: float
+    """kg added to the tether (negative for a loss or release)."""
+    end1_mass_before: float
+    end1_mass_after: float
+    end2_mass_before: float
+    end2_mass_after: float
+    spin_rate_before: float
+    """rad/s, inertial."""
+    spin_rate_after: float
+    com_velocity_before: Vector3
+    com_velocity_after: Vector3
+    com_velocity_tangential_change: float
+    """m/s, along the facility's velocity direction before the event."""
+    com_velocity_normal_change: float
+    """m/s, along the facility's outward local vertical."""
+    energy_dissipated: float
+    """J; for a capture ``T- + sum m_p v_p^2 / 2 - T+`` (>= 0); for a release the kinetic energy not
+    carried away by the departing bodies (0 to rounding)."""
+    com_orbit_before: OrbitElements
+    com_orbit_after: OrbitElements
+    released_body_id: str
+    """Ids of the bodies that left, joined by "+"; empty for a capture."""
+
+
+@dataclass(frozen=True)
+class EventOutcome:
+    """The configuration and state after an event, its report, and any bodies that left."""
+
+    configuration: Configuration
+    state: MotionState
+    report: EventReport
+    released: tuple[ReleasedBody, ...] = ()
+
+
+def _vector3(vector: FloatArray) -> Vector3:
+    return (float(vector[0]), float(vector[1]), 0.0)
+
+
+RATE_NAMES = ("r_dot", "theta_dot", "psi_dot", "z_dot", "beta_dot")
+
+
+def _with_rates(state: MotionState, config: Configuration, rates: FloatArray) -> MotionState:
+    """``state`` with the active coordinates' rates replaced."""
+    changes = {RATE_NAMES[index]: rate for index, rate in zip(active_indices(config), rates.tolist(), strict=True)}
+    return replace(state, **changes)
+
+
+def _report(
+    event_id: str,
+    kind: EventKind,
+    ends: Sequence[int],
+    before: tuple[Configuration, MotionState],
+    after: tuple[Configuration, MotionState],
+    dissipated: float,
+    released_ids: Sequence[str] = (),
+) -> EventReport:
+    (config_before, state_before), (config_after, state_after) = before, after
+    mu = config_before.model.earth.mu
+    velocity_before, velocity_after = com_velocity(config_before, state_before), com_velocity(config_after, state_after)
+    change = velocity_after - velocity_before
+    along = facility_velocity(state_before)
+    outward = facility_position(state_before)
+    return EventReport(
+        id=event_id,
+        kind=kind,
+        end=ends[0] if len(set(ends)) == 1 else BOTH_ENDS,
+        time=state_before.time,
+        mass_change=config_after.total_mass - config_before.total_mass,
+        end1_mass_before=config_before.end1.mass,
+        end1_mass_after=config_after.end1.mass,
+        end2_mass_before=config_before.end2.mass,
+        end2_mass_after=config_after.end2.mass,
+        spin_rate_before=state_before.spin_rate,
+        spin_rate_after=state_after.spin_rate,
+        com_velocity_before=_vector3(velocity_before),
+        com_velocity_after=_vector3(velocity_after),
+        com_velocity_tangential_change=float(change @ along) / float(np.linalg.norm(along)),
+        com_velocity_normal_change=float(change @ outward) / float(np.linalg.norm(outward)),
+        energy_dissipated=dissipated,
+        com_orbit_before=elements_from_state(mu, com_position(config_before, state_before), velocity_before, "com"),
+        com_orbit_after=elements_from_state(mu, com_position(config_after, state_after), velocity_after, "com"),
+        released_body_id="+".join(released_ids),
+    )
+
+
+def _distinct_ends(ends: Sequence[int]) -> None:
+    if not ends:
+        raise EventRefusedError("events", "an event group needs at least one event")
+    if len(set(ends)) != len(ends):
+        raise EventRefusedError("end", f"one group acts twice on the same end: {list(ends)}")
+
+
+def apply_captures(
+    config: Configuration, state: MotionState, captures: Sequence[Capture], event_id: str = ""
+) -> EventOutcome:
+    """Capture one payload, or one at each end simultaneously (one impulse solve)."""
+    _distinct_ends([capture.end for capture in captures])
+    bodies = {1: config.end1, 2: config.end2}
+    impulse_terms = []
+    incoming_energy = 0.0
+    active = active_indices(config)
+    for capture in captures:
+        body = bodies[capture.end]
+        if body.payload_mass > 0.0 and not capture.add_mass:
+            raise EventRefusedError(
+                "add_mass", f"end {capture.end} already holds a {body.payload_mass} kg payload; set add_mass"
+            )
+        velocity = payload_velocity(capture.velocity, config, state, capture.end)
+        jacobian = material_point_jacobian(state, end_material_coordinate(config, capture.end))[:, active]
+        impulse_terms.append(capture.mass * jacobian.T @ velocity)
+        incoming_energy += 0.5 * capture.mass * float(velocity @ velocity)
+        bodies[capture.end] = replace(body, payload_mass=body.payload_mass + capture.mass)
+    captured = replace(config, end1=bodies[1], end2=bodies[2])
+    rates_before = np.array(state.rates)[active]
+    momentum = mass_matrix(config, state.coordinates) @ rates_before + np.sum(impulse_terms, axis=0)
+    rates_after = np.linalg.solve(mass_matrix(captured, state.coordinates), momentum)
+    after = _with_rates(state, captured, rates_after)
+    dissipated = kinetic_energy(config, state) + incoming_energy - kinetic_energy(captured, after)
+    report = _report(event_id, EventKind.CAPTURE, [c.end for c in captures], (config, state), (captured, after),
+                     dissipated)  # fmt: skip
+    return EventOutcome(captured, after, report)
+
+
+def _lighter(body: EndBody, removed: float) -> EndBody:
+    from_payload = min(removed, body.payload_mass)
+    equipment = max(body.equipment_mass - (removed - from_payload), 0.0)
+    return replace(body, payload_mass=body.payload_mass - from_payload, equipment_mass=equipment)
+
+
+def apply_releases(
+    config: Configuration, state: MotionState, releases: Sequence[Release], event_id: str = ""
+) -> EventOutcome:
+    """Lose or release mass at one end or both; ``q`` and ``qdot`` are unchanged."""
+    _distinct_ends([release.end for release in releases])
+    kinds = {release.kind for release in releases}
+    if len(kinds) != 1:
+        raise EventRefusedError("kind", "one group mixes losses and releases")
+    bodies = {1: config.end1, 2: config.end2}
+    departing: list[ReleasedBody] = []
+    carried_away = 0.0
+    for release in releases:
+        body = bodies[release.end]
+        removed = release.removed_mass(body)
+        end_speed = end_velocity(config, state, release.end)
+        body_id = f"{event_id or 'body'}.end{release.end}"
+        departing.append(ReleasedBody(
+            id=body_id, end=release.end, mass=removed, release_time=state.time,
+            position=end_position(config, state, release.end),
+            velocity=end_speed + np.array(release.separation_velocity, dtype=np.float64),
+            mu=config.model.earth.mu,
+        ))  # fmt: skip
+        # The departing mass takes its translational energy and its share of the end body's spin.
+        carried_away += 0.5 * removed * float(end_speed @ end_speed)
+        carried_away += 0.25 * removed * body.radius**2 * state.spin_rate**2
+        bodies[release.end] = _lighter(body, removed)
+    lighter = replace(config, end1=bodies[1], end2=bodies[2])
+    dissipated = kinetic_energy(config, state) - kinetic_energy(lighter, state) - carried_away
+    report = _report(event_id, kinds.pop(), [r.end for r in releases], (config, state), (lighter, state),
+                     dissipated, [body.id for body in departing])  # fmt: skip
+    return EventOutcome(lighter, state, report, tuple(departing))
+
+
+def end_stop_impact(config: Configuration, state: MotionState) -> tuple[MotionState, float]:
+    """Perfectly plastic contact with an axial end stop: ``z' -> 0`` by an internal impulse along ``z``.
+
+    Every other generalised momentum is kept, so linear and angular momentum are conserved. Returns
+    the state after the contact and the kinetic energy it dissipated [J].
+    """
+    if not config.model.axial_drive:
+        raise EventRefusedError("axial_drive", "an end-stop contact needs the axial degree of freedom")
+    active = active_indices(config)
+    keep = [k for k, index in enumerate(active) if index != 3]
+    matrix = mass_matrix(config, state.coordinates)
+    momentum = matrix @ np.array(state.rates)[active]
+    rates = np.zeros(len(active))
+    rates[keep] = np.linalg.solve(matrix[np.ix_(keep, keep)], momentum[keep])
+    after = _with_rates(state, config, rates)
+    return after, kinetic_energy(config, state) - kinetic_energy(config, after)
