@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import math
-
-from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2, SUN_DESIGN_SPEED_FACTOR
+from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
 from tether_ros.core.initial import hanging_orbit_rate, state_from_coordinates
 from tether_ros.core.model import (
     ActuatorLimits,
@@ -17,22 +15,21 @@ from tether_ros.core.model import (
     TetherModel,
 )
 from tether_ros.core.state import MotionState
-from tether_ros.core.tether import TaperedTether, UniformTether
+from tether_ros.core.sun2017 import SUN_TABLE_1
+from tether_ros.core.tether import UniformTether
 
 CARTMELL_HALF_LENGTH = 50_000.0
 CARTMELL_PAYLOAD = 1000.0
 S4_INITIAL = {"r": 6_870_000.0, "theta": 97.1877, "theta_dot": 0.00121485}
 CIRCULAR_RADIUS = 6_870_000.0
 
-SUN_MOON_RADIUS = 3.844e8
-SUN_PERIGEE = 6.728e6
-SUN_APOGEE = 1.036e7
-SUN_HALF_LENGTH = 10_000.0
-SUN_PAYLOAD = 500.0
-SUN_EQUIPMENT = 200.0
-SUN_FACILITY = 5000.0
+SUN_MOON_RADIUS = SUN_TABLE_1.moon_orbit_radius
+SUN_PERIGEE = SUN_TABLE_1.perigee_radius
+SUN_APOGEE = SUN_TABLE_1.apogee_radius
+SUN_HALF_LENGTH = SUN_TABLE_1.half_length
+SUN_PAYLOAD = SUN_TABLE_1.payload_mass
 SUN_SPIN_RATE = 0.2307959
-
+"""rad/s, Table 1 of Sun et al."""
 
 def cartmell_config(
     *,
@@ -72,37 +69,6 @@ def s4_state() -> MotionState:
     return state_from_coordinates(S4_INITIAL["r"], S4_INITIAL["theta"], 0.0, S4_INITIAL["theta_dot"], 0.0, 0.0)
 
 
-def sun_capture_tip_speed() -> float:
-    """m/s, Sun et al. Eq. (10): transfer-orbit perigee speed at the tip minus the facility's speed."""
-    mu = MU_EARTH_PAPERS_M3PS2
-    tip = SUN_PERIGEE + SUN_HALF_LENGTH
-    payload = math.sqrt(2 * mu * SUN_MOON_RADIUS / (tip * (SUN_MOON_RADIUS + tip)))
-    facility = math.sqrt(2 * mu * SUN_APOGEE / (SUN_PERIGEE * (SUN_APOGEE + SUN_PERIGEE)))
-    return payload - facility
-
-
-def sun_tether() -> TaperedTether:
-    """S7's tapered tether, sized for 1.08 times the capture tip speed."""
-    return TaperedTether(
-        half_length=SUN_HALF_LENGTH,
-        material_density=1330.0,
-        strength=7.0e9,
-        design_tip_speed=SUN_DESIGN_SPEED_FACTOR * sun_capture_tip_speed(),
-        design_tip_mass=SUN_PAYLOAD + SUN_EQUIPMENT,
-    )
-
-
 def sun_config(payload1: float = 0.0, payload2: float = 0.0) -> Configuration:
-    """S7 before capture: capture equipment only at both ends."""
-    model = TetherModel(
-        earth=Earth(MU_EARTH_PAPERS_M3PS2),
-        facility=Facility(mass=SUN_FACILITY, radius=0.5),
-        tether=sun_tether(),
-        limits=ActuatorLimits(),
-        motor_reaction=MotorReaction.INERTIAL,
-    )
-    return Configuration(
-        model,
-        EndBody(equipment_mass=SUN_EQUIPMENT, payload_mass=payload1, radius=0.5),
-        EndBody(equipment_mass=SUN_EQUIPMENT, payload_mass=payload2, radius=0.5),
-    )
+    """S7 before capture: capture equipment only at both ends (Sun et al. Table 1)."""
+    return SUN_TABLE_1.configuration(payload1, payload2)

@@ -27,6 +27,7 @@ from tether_ros.core.kinematics import com_position, com_velocity, end_position,
 from tether_ros.core.model import Configuration
 from tether_ros.core.outputs import derived_outputs
 from tether_ros.core.state import Controls, MotionState
+from tether_ros.core.sun2017 import SUN_TABLE_1
 from tether_ros.core.tether import FloatArray
 from tether_ros.core.triggers import PerigeeTrigger
 from tether_ros.core.velocities import (
@@ -36,12 +37,10 @@ from tether_ros.core.velocities import (
     RelativeVelocity,
     VelocityParameterError,
     payload_velocity,
-    sun_ideal_spin_rate,
 )
 
 from tests.core.cases import (
     CARTMELL_HALF_LENGTH,
-    SUN_APOGEE,
     SUN_HALF_LENGTH,
     SUN_MOON_RADIUS,
     SUN_PAYLOAD,
@@ -50,35 +49,32 @@ from tests.core.cases import (
     cartmell_config,
     hanging_state,
     s4_state,
-    sun_capture_tip_speed,
     sun_config,
 )
 
-SUN_ECCENTRICITY = (SUN_APOGEE - SUN_PERIGEE) / (SUN_APOGEE + SUN_PERIGEE)
+SUN_ECCENTRICITY = SUN_TABLE_1.eccentricity
 
 
 def sun_spin_rate() -> float:
-    return sun_ideal_spin_rate(MU_EARTH_PAPERS_M3PS2, SUN_MOON_RADIUS, SUN_PERIGEE, SUN_APOGEE, SUN_HALF_LENGTH)
+    return SUN_TABLE_1.spin_rate
 
 
 def sun_state(config: Configuration) -> MotionState:
-    """S7: facility (= centre of mass) at perigee, tether vertical, end 1 up, spinning at Eq. (16)'s rate."""
-    return state_from_com_orbit(config, SUN_PERIGEE, SUN_ECCENTRICITY, 0.0, 0.0, 0.0, spin_rate=sun_spin_rate())
+    """S7: centre of mass at perigee, tether vertical, end 1 up, spinning at Eq. (16)'s rate."""
+    return SUN_TABLE_1.state_at_capture(config)
 
 
 def sun_capture(dv: float = 0.0, alpha: float = 0.0) -> EventOutcome:
     """Payload 1 from the Moon's transfer orbit at end 1, payload 2 ideal with errors at end 2."""
     config = sun_config()
-    captures = [
-        Capture(1, SUN_PAYLOAD, ArrivalOrbit(SUN_MOON_RADIUS)),
-        Capture(2, SUN_PAYLOAD, IdealCapture(dv, alpha)),
-    ]
-    return apply_captures(config, sun_state(config), captures, "sun")
+    return apply_captures(config, sun_state(config), SUN_TABLE_1.captures(dv, alpha), "sun")
 
 
 def test_s7_spin_rate_before_capture_is_table_1s() -> None:
     assert sun_spin_rate() == pytest.approx(SUN_SPIN_RATE, abs=5e-8)
-    assert sun_capture_tip_speed() == pytest.approx(SUN_SPIN_RATE * SUN_HALF_LENGTH, abs=5e-4)
+    # The tip speed the taper is sized from (1.08 V) is Table 1's spin rate times l.
+    assert SUN_TABLE_1.capture_tip_speed == pytest.approx(SUN_SPIN_RATE * SUN_HALF_LENGTH, abs=5e-4)
+    assert SUN_TABLE_1.tether().design_tip_speed == pytest.approx(1.08 * SUN_SPIN_RATE * SUN_HALF_LENGTH, rel=1e-7)
 
 
 def test_s7_ideal_capture_changes_neither_orbit_nor_spin() -> None:
@@ -92,9 +88,7 @@ def test_s7_ideal_capture_changes_neither_orbit_nor_spin() -> None:
         assert getattr(after, name) == pytest.approx(getattr(before, name), rel=1e-9)
     assert after.argument_of_perigee == pytest.approx(before.argument_of_perigee, abs=1e-9)
     assert report.spin_rate_after == pytest.approx(report.spin_rate_before, rel=1e-9)
-    # Only the payloads' own spin-up (M r^2 / 2 each) is dissipated.
-    payload_spin_inertia = 0.5 * SUN_PAYLOAD * 0.5**2
-    assert report.energy_dissipated == pytest.approx(payload_spin_inertia * sun_spin_rate() ** 2, rel=1e-4)
+    assert abs(report.energy_dissipated) < 1e-12 * kinetic_energy(outcome.configuration, outcome.state)
 
 
 @pytest.mark.parametrize("dv", [0.05, 0.2, 0.8])

@@ -21,6 +21,8 @@ from tests.core.cases import CARTMELL_HALF_LENGTH, cartmell_config, hanging_stat
 
 MESSAGES = Path(__file__).resolve().parents[2] / "msg_defs" / "msg"
 LINE_DENSITY = 970.0 * 62.83e-6
+NODE_BOOKKEEPING = {"header", "step", "event_count"}
+"""Message fields the dynamics node fills in itself, not physics outputs."""
 
 
 def message_fields(name: str) -> set[str]:
@@ -29,7 +31,7 @@ def message_fields(name: str) -> set[str]:
         match = re.match(r"^\s*([\w/]+)\s+(\w+)\s*(#.*)?$", line)
         if match and "=" not in line.split("#")[0]:
             fields.add(match.group(2))
-    return fields - {"header", "step"}
+    return fields - NODE_BOOKKEEPING
 
 
 def test_outputs_carry_every_tether_state_message_field() -> None:
