@@ -1,0 +1,68 @@
+"""`tether play BAGDIR`: republish a bag's topics and /clock (the player node, in this process)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from tether_ros.bags.errors import BagError
+from tether_ros.bags.reader import BagReader
+from tether_ros.cli.errors import UsageError
+
+
+def _comma_list(text: str) -> list[str]:
+    return [item.strip() for item in text.split(",") if item.strip()]
+
+
+def _non_negative(text: str) -> float:
+    value = float(text)
+    if not value >= 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    return value
+
+
+def play(args: argparse.Namespace) -> int:
+    """Publish the bag's messages with their recorded QoS, paced by their log times."""
+    try:
+        reader = BagReader(args.bag)
+        for topic in [*(args.topics or ()), *(args.wait_for or ())]:
+            reader.topic(topic)
+    except BagError as error:
+        raise UsageError(str(error)) from None
+    if args.end and args.end <= args.start:
+        raise UsageError(f"--end ({args.end} s) must be after --start ({args.start} s)")
+    # rclpy is imported only here, so that the other verbs work without ROS.
+    from rclpy.parameter import Parameter
+
+    from tether_ros.nodes.player import run
+
+    overrides = [
+        Parameter("bag", value=str(args.bag)),
+        Parameter("rate", value=float(args.rate)),
+        Parameter("start_offset_s", value=float(args.start)),
+        Parameter("end_offset_s", value=float(args.end)),
+        Parameter("loop", value=bool(args.loop)),
+        Parameter("publish_clock", value=not args.no_clock),
+        Parameter("wait_timeout_s", value=float(args.wait_timeout)),
+    ]
+    if args.topics:
+        overrides.append(Parameter("topics", value=list(args.topics)))
+    if args.wait_for:
+        overrides.append(Parameter("wait_for_topics", value=list(args.wait_for)))
+    return run(args=[], parameter_overrides=overrides)
+
+
+def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    parser = subparsers.add_parser("play", help="republish a recorded bag and its /clock", description=play.__doc__)
+    parser.add_argument("bag", type=Path, help="bag directory")
+    parser.add_argument("--rate", type=_non_negative, default=1.0, help="speed factor (0: as fast as possible)")
+    parser.add_argument("--start", type=_non_negative, default=0.0, help="start this many seconds into the bag")
+    parser.add_argument("--end", type=_non_negative, default=0.0, help="stop this many seconds into the bag")
+    parser.add_argument("--topics", type=_comma_list, help="comma-separated topics to play (default: all)")
+    parser.add_argument("--loop", action="store_true", help="play again from --start when the end is reached")
+    parser.add_argument("--no-clock", action="store_true", help="do not publish /clock when the bag has none")
+    parser.add_argument(
+        "--wait-for", type=_comma_list, metavar="TOPICS", help="before playing, wait for a subscriber on each topic"
+    )
+    parser.add_argument("--wait-timeout", type=_non_negative, default=10.0, help="longest wait for subscribers (s)")
+    parser.set_defaults(verb=play)

@@ -1,0 +1,241 @@
+"""Player node: republishes a bag's messages with their recorded QoS, as ``ros2 bag play``.
+
+Messages are published as recorded CDR bytes in log-time order, paced by their log times
+divided by ``rate`` (0: as fast as possible), from ``start_offset_s`` to ``end_offset_s``
+after the bag's start, optionally looping. ``/clock`` is republished from the bag; a bag
+without it gets a ``/clock`` built from the log times (``publish_clock``). Before it starts
+the player can wait for subscribers, and before it exits it waits until reliable
+subscribers have acknowledged every message.
+
+    ros2 run tether_ros player --ros-args -p bag:=bags/run1 -p rate:=10.0
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # type: ignore[import-untyped]
+from rclpy.duration import Duration
+from rclpy.exceptions import ParameterUninitializedException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import try_shutdown
+
+from tether_ros.bags.errors import BagError
+from tether_ros.bags.rclpy_qos import publisher_for_recorded
+from tether_ros.bags.reader import BagReader
+from tether_ros.nodes.recorder import message_class
+
+NODE_NAME = "player"
+CLOCK_TOPIC = "/clock"
+CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
+NANOSECONDS_PER_SECOND = 1_000_000_000
+MAX_SLEEP_S = 0.05  # pacing sleeps in slices so a stop request is seen quickly
+ACK_TIMEOUT_S = 10.0
+GRAPH_POLL_S = 0.05
+
+
+class PlayerError(BagError):
+    """The player cannot play the bag as asked."""
+
+
+@dataclass(frozen=True)
+class PlaySettings:
+    bag: Path
+    rate: float  # playback speed factor; 0 plays as fast as possible
+    start_offset_s: float
+    end_offset_s: float  # 0: to the end
+    topics: tuple[str, ...]  # empty: every topic of the bag
+    loop: bool
+    publish_clock: bool
+    wait_for_topics: tuple[str, ...]  # before playing, wait until each has a subscriber
+    wait_timeout_s: float
+    queue_depth: int
+
+
+class Player(Node):
+    """The player node; :meth:`play` publishes the bag once (or until stopped when looping)."""
+
+    def __init__(self, stop: threading.Event | None = None, **node_options: Any) -> None:
+        super().__init__(NODE_NAME, **node_options)
+        self.settings = self._declare_settings()
+        self.stop = stop or threading.Event()
+        self.reader = BagReader(self.settings.bag)
+        bag_topics = self.reader.topics
+        played = self.settings.topics or tuple(bag_topics)
+        for topic in played:
+            self.reader.topic(topic)  # raises, naming the bag's topics
+        for topic in self.settings.wait_for_topics:
+            if topic not in played:
+                raise PlayerError(f"wait_for_topics names {topic}, which is not played")
+        self.topics = played
+        self.published = 0
+        self._bag_publishers: dict[str, Any] = {}
+        for topic in played:
+            recorded = bag_topics[topic]
+            cls = message_class(recorded.type)
+            if cls is None:
+                raise PlayerError(f"type {recorded.type} of {topic} is not installed")
+            qos = publisher_for_recorded(recorded.offered_qos_profiles, self.settings.queue_depth)
+            self._bag_publishers[topic] = self.create_publisher(cls, topic, qos)
+        self._clock_class: Any = message_class(CLOCK_TYPE)
+        self._clock_publisher: Any = None
+        if self.settings.publish_clock and CLOCK_TOPIC not in played:
+            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
+            self._clock_publisher = self.create_publisher(self._clock_class, CLOCK_TOPIC, qos)
+
+    def _declare(self, name: str, default: Any, description: str, **limits: Any) -> Any:
+        descriptor = ParameterDescriptor(description=description, read_only=True, **limits)
+        return self.declare_parameter(name, default, descriptor).value
+
+    def _declare_settings(self) -> PlaySettings:
+        non_negative = [FloatingPointRange(from_value=0.0, to_value=1e12)]
+        bag = self._declare("bag", "", "bag directory to play (required)")
+        if not bag:
+            raise PlayerError("parameter bag (the bag directory to play) is required")
+        topics = self._declare_list("topics", "topics to play (default: every topic)")
+        wait_for_topics = self._declare_list("wait_for_topics", "before playing, wait until each has a subscriber")
+        return PlaySettings(
+            bag=Path(bag),
+            rate=self._declare(
+                "rate", 1.0, "playback speed factor (0: as fast as possible)", floating_point_range=non_negative
+            ),
+            start_offset_s=self._declare(
+                "start_offset_s", 0.0, "start this far after the bag's start", floating_point_range=non_negative
+            ),
+            end_offset_s=self._declare(
+                "end_offset_s",
+                0.0,
+                "stop this far after the bag's start (0: at the end)",
+                floating_point_range=non_negative,
+            ),
+            topics=topics,
+            loop=self._declare("loop", False, "play again from the start when the end is reached"),
+            publish_clock=self._declare("publish_clock", True, "publish /clock from log times if the bag has none"),
+            wait_for_topics=wait_for_topics,
+            wait_timeout_s=self._declare(
+                "wait_timeout_s", 10.0, "longest wait for subscribers", floating_point_range=non_negative
+            ),
+            queue_depth=self._declare(
+                "queue_depth",
+                1000,
+                "publisher depth (keep last): messages a slow reliable subscriber may lag behind",
+                integer_range=[IntegerRange(from_value=1, to_value=1_000_000)],
+            ),
+        )
+
+    def _declare_list(self, name: str, description: str) -> tuple[str, ...]:
+        descriptor = ParameterDescriptor(description=description, read_only=True)
+        self.declare_parameter(name, Parameter.Type.STRING_ARRAY, descriptor)
+        try:
+            return tuple(self.get_parameter(name).value)
+        except ParameterUninitializedException:
+            return ()
+
+    def wait_for_subscribers(self) -> bool:
+        """True once each of ``wait_for_topics`` has a subscriber (False on timeout)."""
+        waiting = [self._bag_publishers[t] for t in self.settings.wait_for_topics]
+        deadline = time.monotonic() + self.settings.wait_timeout_s
+        while not self.stop.is_set() and time.monotonic() < deadline:
+            if all(p.get_subscription_count() > 0 for p in waiting):
+                return True
+            time.sleep(GRAPH_POLL_S)
+        missing = [p.topic_name for p in waiting if p.get_subscription_count() == 0]
+        self.get_logger().warning(f"no subscriber on {', '.join(missing)}; playing anyway")
+        return False
+
+    def _window_ns(self) -> tuple[int, int | None]:
+        start = self.reader.metadata.starting_time_ns
+        begin = start + round(self.settings.start_offset_s * NANOSECONDS_PER_SECOND)
+        end = start + round(self.settings.end_offset_s * NANOSECONDS_PER_SECOND) + 1
+        return begin, end if self.settings.end_offset_s > 0 else None
+
+    def _pace(self, wall_start: float, first_ns: int, log_time_ns: int) -> None:
+        if self.settings.rate <= 0:
+            return
+        target = wall_start + (log_time_ns - first_ns) / NANOSECONDS_PER_SECOND / self.settings.rate
+        while not self.stop.is_set() and (delay := target - time.monotonic()) > 0:
+            time.sleep(min(delay, MAX_SLEEP_S))
+
+    def _publish_clock(self, log_time_ns: int) -> None:
+        clock = self._clock_class()
+        clock.clock.sec, clock.clock.nanosec = divmod(log_time_ns, NANOSECONDS_PER_SECOND)
+        self._clock_publisher.publish(clock)
+
+    def play_once(self) -> int:
+        """Publish the window once; returns how many messages were published."""
+        begin, end = self._window_ns()
+        wall_start = time.monotonic()
+        published = 0
+        last_clock_ns: int | None = None
+        for message in self.reader.raw_messages(self.topics, begin, end):
+            if self.stop.is_set():
+                break
+            self._pace(wall_start, begin, message.log_time_ns)
+            if self._clock_publisher is not None and message.log_time_ns != last_clock_ns:
+                self._publish_clock(message.log_time_ns)
+                last_clock_ns = message.log_time_ns
+            self._bag_publishers[message.topic].publish(message.data)
+            published += 1
+        self.published += published
+        return published
+
+    def play(self) -> int:
+        self.wait_for_subscribers()
+        while True:
+            self.play_once()
+            if not self.settings.loop or self.stop.is_set():
+                break
+        self.wait_for_acknowledgements()
+        return self.published
+
+    def wait_for_acknowledgements(self) -> None:
+        for publisher in [*self._bag_publishers.values(), self._clock_publisher]:
+            if publisher is not None and not publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S)):
+                self.get_logger().warning(f"{publisher.topic_name}: not every message was acknowledged")
+
+
+def run(args: list[str] | None = None, parameter_overrides: Sequence[Parameter] = ()) -> int:
+    """Play a bag in this process; SIGINT and SIGTERM stop it cleanly. Returns an exit status."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+
+    def request_stop(signum: int, frame: FrameType | None) -> None:
+        del signum, frame
+        stop.set()
+
+    previous = {sig: signal.signal(sig, request_stop) for sig in (signal.SIGINT, signal.SIGTERM)}
+    player: Player | None = None
+    try:
+        player = Player(stop, parameter_overrides=list(parameter_overrides))
+        published = player.play()
+        player.get_logger().info(f"published {published} messages from {player.settings.bag}")
+    except BagError as error:
+        print(f"player: error: {error}", flush=True)
+        return 2
+    finally:
+        if player is not None:
+            player.destroy_node()
+        try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    return 0
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run tether_ros player``."""
+    return run(args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
