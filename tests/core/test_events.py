@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import replace
 
@@ -16,6 +17,7 @@ from tether_ros.core.events import (
     Capture,
     EventKind,
     EventOutcome,
+    EventReport,
     Release,
     apply_captures,
     apply_releases,
@@ -26,6 +28,7 @@ from tether_ros.core.integrator import StepStatus, advance
 from tether_ros.core.kinematics import com_position, com_velocity, end_position, end_velocity, linear_momentum
 from tether_ros.core.model import Configuration
 from tether_ros.core.outputs import derived_outputs
+from tether_ros.core.released import ReleasedBodyState
 from tether_ros.core.state import Controls, MotionState
 from tether_ros.core.sun2017 import SUN_TABLE_1
 from tether_ros.core.tether import FloatArray
@@ -51,6 +54,7 @@ from tests.core.cases import (
     s4_state,
     sun_config,
 )
+from tests.core.messages import message_fields
 
 SUN_ECCENTRICITY = SUN_TABLE_1.eccentricity
 
@@ -320,3 +324,12 @@ def test_capture_at_the_next_perigee_found_by_the_trigger() -> None:
     assert outcome.report.com_orbit_after.perigee_radius == pytest.approx(
         outcome.report.com_orbit_before.perigee_radius, rel=1e-3
     )
+
+
+def test_event_reports_carry_every_payload_event_report_field() -> None:
+    assert {field.name for field in dataclasses.fields(EventReport)} == message_fields("PayloadEventReport")
+
+
+def test_released_body_states_carry_every_released_body_field() -> None:
+    names = {field.name for field in dataclasses.fields(ReleasedBodyState)}
+    assert message_fields("ReleasedBody") == names - {"time"}

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import re
 from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
@@ -18,20 +16,9 @@ from tether_ros.core.outputs import TetherOutputs, derived_outputs
 from tether_ros.core.state import Controls, MotionState
 
 from tests.core.cases import CARTMELL_HALF_LENGTH, cartmell_config, hanging_state, s4_state
+from tests.core.messages import message_fields
 
-MESSAGES = Path(__file__).resolve().parents[2] / "msg_defs" / "msg"
 LINE_DENSITY = 970.0 * 62.83e-6
-NODE_BOOKKEEPING = {"header", "step", "event_count"}
-"""Message fields the dynamics node fills in itself, not physics outputs."""
-
-
-def message_fields(name: str) -> set[str]:
-    fields = set()
-    for line in (MESSAGES / f"{name}.msg").read_text().splitlines():
-        match = re.match(r"^\s*([\w/]+)\s+(\w+)\s*(#.*)?$", line)
-        if match and "=" not in line.split("#")[0]:
-            fields.add(match.group(2))
-    return fields - NODE_BOOKKEEPING
 
 
 def test_outputs_carry_every_tether_state_message_field() -> None:
