@@ -31,6 +31,7 @@ SUN_PAYLOAD = SUN_TABLE_1.payload_mass
 SUN_SPIN_RATE = 0.2307959
 """rad/s, Table 1 of Sun et al."""
 
+
 def cartmell_config(
     *,
     reaction: MotorReaction = MotorReaction.LVLH,

@@ -211,12 +211,17 @@ def test_capture_conserves_momenta_and_creates_no_energy(case: CaptureCase) -> N
 def test_release_conserves_momenta_and_changes_no_velocity_of_what_remains(axial_drive: bool) -> None:
     config = cartmell_config(axial_drive=axial_drive, end2_payload=800.0)
     state = replace(s4_state(), psi=0.6, psi_dot=0.03)
-    outcome = apply_releases(config, state, [Release(end=2, mass=300.0, kind=EventKind.LOSS),
-                                             Release(end=1, fraction=0.5, kind=EventKind.LOSS)], "loss")
+    outcome = apply_releases(
+        config,
+        state,
+        [Release(end=2, mass=300.0, kind=EventKind.LOSS), Release(end=1, fraction=0.5, kind=EventKind.LOSS)],
+        "loss",
+    )
     assert outcome.state == state
     for end in (1, 2):
-        np.testing.assert_array_equal(end_velocity(outcome.configuration, outcome.state, end),
-                                      end_velocity(config, state, end))
+        np.testing.assert_array_equal(
+            end_velocity(outcome.configuration, outcome.state, end), end_velocity(config, state, end)
+        )
     departed = [(body.mass, body.position, body.velocity) for body in outcome.released]
     linear_before, angular_before = system_momenta(config, state, [])
     linear_after, angular_after = system_momenta(outcome.configuration, outcome.state, departed)

@@ -146,8 +146,12 @@ def test_commands_beyond_the_actuator_limits_are_refused() -> None:
 
 @pytest.mark.parametrize(
     ("changes", "parameter"),
-    [({"method": "Euler"}, "integrator.method"), ({"rtol": 0.0}, "integrator.rtol"),
-     ({"atol": math.nan}, "integrator.atol"), ({"max_step": -1.0}, "integrator.max_step")],
+    [
+        ({"method": "Euler"}, "integrator.method"),
+        ({"rtol": 0.0}, "integrator.rtol"),
+        ({"atol": math.nan}, "integrator.atol"),
+        ({"max_step": -1.0}, "integrator.max_step"),
+    ],
 )
 def test_bad_integrator_settings_raise_naming_the_setting(changes: dict[str, object], parameter: str) -> None:
     with pytest.raises(IntegratorSettingsError) as error:

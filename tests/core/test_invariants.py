@@ -41,8 +41,9 @@ def test_energy_is_conserved_over_one_day_without_actuation() -> None:
 
 
 def test_energy_is_conserved_with_a_free_axial_drive_and_an_outrigger() -> None:
-    config = cartmell_config(reaction=MotorReaction.OUTRIGGER, axial_drive=True, end2_payload=300.0,
-                             outrigger=OUTRIGGER)
+    config = cartmell_config(
+        reaction=MotorReaction.OUTRIGGER, axial_drive=True, end2_payload=300.0, outrigger=OUTRIGGER
+    )
     start = spinning(hanging_state(config, psi=0.3), 0.01, z=-2000.0, beta=0.5, beta_dot=0.002)
     trajectory = simulate(config, start, Controls(), 3000.0, sample_interval=300.0)
     energies = np.array([total_energy(config, state) for state in trajectory.states])

@@ -47,16 +47,18 @@ def test_retrograde_orbit_measures_the_true_anomaly_along_the_motion() -> None:
     assert mirrored.argument_of_perigee == pytest.approx(0.0, abs=1e-12)
 
 
-@pytest.mark.parametrize(("eccentricity", "duration"), [(0.0, 5000.0), (0.3, 20_000.0), (1.0, 8000.0),
-                                                        (2.5, 8000.0), (0.3, -7000.0)])
+@pytest.mark.parametrize(
+    ("eccentricity", "duration"), [(0.0, 5000.0), (0.3, 20_000.0), (1.0, 8000.0), (2.5, 8000.0), (0.3, -7000.0)]
+)
 def test_kepler_propagation_matches_a_numerical_two_body_integration(eccentricity: float, duration: float) -> None:
     position, velocity = state_from_elements(MU, 7e6, eccentricity, 0.4, 0.3)
 
     def two_body(_t: float, y: np.ndarray) -> np.ndarray:
         return np.concatenate([y[2:], -MU * y[:2] / np.linalg.norm(y[:2]) ** 3])
 
-    numerical = solve_ivp(two_body, (0.0, duration), np.concatenate([position, velocity]), method="DOP853",
-                          rtol=1e-13, atol=1e-8)
+    numerical = solve_ivp(
+        two_body, (0.0, duration), np.concatenate([position, velocity]), method="DOP853", rtol=1e-13, atol=1e-8
+    )
     new_position, new_velocity = propagate_kepler(MU, position, velocity, duration)
     assert np.linalg.norm(new_position - numerical.y[:2, -1]) < 1e-10 * np.linalg.norm(position)
     assert np.linalg.norm(new_velocity - numerical.y[2:, -1]) < 1e-9 * np.linalg.norm(velocity)

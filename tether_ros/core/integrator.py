@@ -110,9 +110,7 @@ def check_controls(config: Configuration, state: MotionState, controls: Controls
                 "controls.motor_torque", controls.motor_torque, f"motor power {power} W > power_max"
             )
     if abs(controls.axial_force) > limits.force_max * (1.0 + LIMIT_SLACK):
-        raise ControlLimitError(
-            "controls.axial_force", controls.axial_force, f"|F_z| > force_max = {limits.force_max}"
-        )
+        raise ControlLimitError("controls.axial_force", controls.axial_force, f"|F_z| > force_max = {limits.force_max}")
 
 
 def _end_stop_now(config: Configuration, state: MotionState, controls: Controls) -> int:
@@ -190,9 +188,16 @@ def advance(
     start = state.time
     counters = _Counters()
 
-    def result(final: MotionState, status: StepStatus, samples: list[MotionState], **extra: object) -> StepResult:
-        return StepResult(final, status, counters.nfev, counters.njev, counters.nlu, counters.steps,
-                          samples=tuple(samples), **extra)  # type: ignore[arg-type]
+    def result(
+        final: MotionState,
+        status: StepStatus,
+        samples: list[MotionState],
+        end_stop: int = 0,
+        trigger: Trigger | None = None,
+    ) -> StepResult:
+        return StepResult(
+            final, status, counters.nfev, counters.njev, counters.nlu, counters.steps, end_stop, trigger, tuple(samples)
+        )
 
     timed = sorted((t for t in triggers if isinstance(t, TimeTrigger)), key=lambda t: t.time)
     if timed and timed[0].time <= start:
@@ -235,17 +240,16 @@ def advance(
         reached = float(solution.t[-1])
         samples.extend(layout.unpack(t, solution.sol(t), state) for t in in_segment if t <= reached)
         if solution.status == 1:
-            hit = min(
-                (float(times[0]), index) for index, times in enumerate(solution.t_events) if len(times)
-            )
+            hit = min((float(times[0]), index) for index, times in enumerate(solution.t_events) if len(times))
             event_time, index = hit
             final = layout.unpack(event_time, solution.y_events[index][0], state)
             if index < len(stop_events):
                 stop_side = stop_events[index][0]
                 z_max = config.model.limits.z_max
                 assert z_max is not None  # stop events exist only with end stops
-                return result(_snap_to_end_stop(final, stop_side, z_max), StepStatus.END_STOP, samples,
-                              end_stop=stop_side)
+                return result(
+                    _snap_to_end_stop(final, stop_side, z_max), StepStatus.END_STOP, samples, end_stop=stop_side
+                )
             return result(final, StepStatus.TRIGGERED, samples, trigger=armed[index - len(stop_events)])
         vector = solution.y[:, -1]
         segment_start = segment_end

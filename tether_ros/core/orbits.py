@@ -164,8 +164,12 @@ def _initial_anomaly(mu: float, radius: float, radial_product: float, inverse_ax
     if inverse_axis < -1e-15 / radius:
         axis = 1.0 / inverse_axis
         sign = math.copysign(1.0, duration)
-        ratio = -2.0 * mu * inverse_axis * duration / (
-            radial_product + sign * math.sqrt(-mu * axis) * (1.0 - radius * inverse_axis)
+        ratio = (
+            -2.0
+            * mu
+            * inverse_axis
+            * duration
+            / (radial_product + sign * math.sqrt(-mu * axis) * (1.0 - radius * inverse_axis))
         )
         if ratio > 0.0:
             return sign * math.sqrt(-axis) * math.log(ratio)

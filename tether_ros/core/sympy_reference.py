@@ -96,8 +96,7 @@ def derive_reference(config: Configuration, controls: Controls, state: MotionSta
     kinetic += sympy.Rational(1, 2) * (spin_inertia + line.cross_section_inertia) * (rates[1] + rates[2]) ** 2
     mu = model.earth.mu
     potential = -mu * model.facility.mass / r
-    for mass, position in zip(config.mass.gravity_masses.tolist(), config.mass.gravity_positions.tolist(),
-                              strict=True):
+    for mass, position in zip(config.mass.gravity_masses.tolist(), config.mass.gravity_positions.tolist(), strict=True):
         point = facility + (position - z) * along
         potential -= mu * mass / sympy.sqrt(point.dot(point))
     if model.outrigger is not None:
@@ -109,8 +108,9 @@ def derive_reference(config: Configuration, controls: Controls, state: MotionSta
         kinetic += sympy.Rational(1, 2) * (
             rigger.mass * rigger_speed.coeff_monomial(1) + rigger.spin_inertia * rigger_speed.coeff_monomial(w**2)
         )
-        for mass, offset in zip(config.mass.outrigger_gravity_masses.tolist(),
-                                config.mass.outrigger_gravity_offsets.tolist(), strict=True):
+        for mass, offset in zip(
+            config.mass.outrigger_gravity_masses.tolist(), config.mass.outrigger_gravity_offsets.tolist(), strict=True
+        ):
             point = facility + offset * rigger_axis
             potential -= mu * mass / sympy.sqrt(point.dot(point))
 

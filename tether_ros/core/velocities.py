@@ -116,8 +116,9 @@ def payload_velocity(spec: PayloadVelocity, config: Configuration, state: Motion
     return np.asarray(velocity, dtype=np.float64)
 
 
-def sun_ideal_spin_rate(mu: float, moon_orbit_radius: float, perigee_radius: float, apogee_radius: float,
-                        half_length: float) -> float:
+def sun_ideal_spin_rate(
+    mu: float, moon_orbit_radius: float, perigee_radius: float, apogee_radius: float, half_length: float
+) -> float:
     """rad/s, Sun et al. Eq. (16): the spin rate for ideal captures at perigee with the tether vertical."""
     tip_speed = transfer_perigee_speed(mu, moon_orbit_radius, perigee_radius + half_length)
     facility_speed = transfer_perigee_speed(mu, apogee_radius, perigee_radius)
