@@ -8,12 +8,18 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from tether_ros.core.errors import ControlLimitError, IntegratorSettingsError, StateValueError, TriggerParameterError
+from tether_ros.core.errors import (
+    ControlLimitError,
+    IntegrationFailedError,
+    IntegratorSettingsError,
+    StateValueError,
+    TriggerParameterError,
+)
 from tether_ros.core.integrator import IntegratorSettings, StepStatus, advance
 from tether_ros.core.kinematics import com_position, com_velocity
 from tether_ros.core.model import ActuatorLimits, Configuration, MotorReaction
 from tether_ros.core.simulation import simulate
-from tether_ros.core.state import Controls, StateLayout
+from tether_ros.core.state import Controls, MotionState, StateLayout
 from tether_ros.core.triggers import AlignmentTrigger, ConditionTrigger, PerigeeTrigger, TimeTrigger
 
 from tests.core.cases import cartmell_config, hanging_state, s4_state
@@ -176,3 +182,11 @@ def test_implicit_methods_report_jacobian_counters() -> None:
     assert result.status is StepStatus.COMPLETED
     assert result.njev > 0
     assert result.nlu > 0
+
+
+def test_a_solver_failure_raises_with_the_time_it_reached() -> None:
+    # Dropped from rest, the tether falls through Earth's centre, where gravity is singular.
+    falling = MotionState(r=7e6, theta=0.0, psi=0.0, r_dot=0.0, theta_dot=0.0, psi_dot=0.0)
+    with pytest.raises(IntegrationFailedError) as error:
+        advance(cartmell_config(), falling, Controls(), 3000.0)
+    assert 900.0 < error.value.time < 1100.0

@@ -34,7 +34,7 @@ class TriggerParameterError(ParameterError):
 
 
 class IntegrationFailedError(RuntimeError):
-    """The ODE solver gave up (its message is kept); the state it reached is attached."""
+    """The ODE solver gave up; its message and the time it reached are kept."""
 
     def __init__(self, message: str, time: float) -> None:
         self.time = time

@@ -56,9 +56,9 @@ def state_from_com_orbit(
     config: Configuration,
     perigee_radius: float,
     eccentricity: float,
-    argument_of_perigee: float,
-    true_anomaly: float,
-    psi: float,
+    argument_of_perigee: float = 0.0,
+    true_anomaly: float = 0.0,
+    psi: float = 0.0,
     *,
     spin_rate: float | None = None,
     psi_dot: float | None = None,
@@ -70,7 +70,9 @@ def state_from_com_orbit(
 ) -> MotionState:
     """State whose centre of mass is on the given conic, with the tether at ``psi`` from the facility's vertical.
 
-    Give exactly one of ``spin_rate`` (inertial, phi') and ``psi_dot``.
+    The conic is given by its perigee radius (``a (1 - e)`` for an ellipse), so hyperbolas work too; the
+    defaults put the centre of mass at perigee on the x axis. Give exactly one of ``spin_rate``
+    (inertial, phi') and ``psi_dot``.
     """
     if (spin_rate is None) == (psi_dot is None):
         raise StateValueError("spin_rate", spin_rate, "give exactly one of spin_rate and psi_dot")

@@ -236,7 +236,7 @@ def advance(
         counters.nlu += int(solution.nlu)
         counters.steps += len(solution.t) - 1
         if solution.status == -1:
-            raise IntegrationFailedError(str(solution.message), segment_start)
+            raise IntegrationFailedError(str(solution.message), float(solution.t[-1]))
         reached = float(solution.t[-1])
         samples.extend(layout.unpack(t, solution.sol(t), state) for t in in_segment if t <= reached)
         if solution.status == 1:
