@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -26,9 +27,7 @@ def total_energy(config: Configuration, state: MotionState) -> float:
 
 
 def spinning(state: MotionState, spin_rate: float, **changes: float) -> MotionState:
-    values = {name: getattr(state, name) for name in state.__dataclass_fields__}
-    values.update(psi_dot=spin_rate - state.theta_dot, **changes)
-    return MotionState(**values)
+    return replace(state, psi_dot=spin_rate - state.theta_dot, **changes)
 
 
 def test_energy_is_conserved_over_one_day_without_actuation() -> None:

@@ -53,14 +53,19 @@ def generalised_forces(config: Configuration, controls: Controls) -> Generalised
     return GeneralisedForces(theta=0.0, psi=torque, z=axial, beta=-torque)
 
 
+def _rotor_rate(reaction: MotorReaction, rates: Vector5) -> float:
+    """rad/s, the rotor's rate relative to the stator for a reaction mode."""
+    _, theta_dot, psi_dot, _, beta_dot = rates
+    if reaction is MotorReaction.INERTIAL:
+        return theta_dot + psi_dot
+    if reaction is MotorReaction.LVLH:
+        return psi_dot
+    return psi_dot - beta_dot
+
+
 def motor_rate(config: Configuration, state: MotionState) -> float:
     """rad/s, rotor rate relative to the stator; motor power is torque times this (physics.md s. 5)."""
-    reaction = config.model.motor_reaction
-    if reaction is MotorReaction.INERTIAL:
-        return state.theta_dot + state.psi_dot
-    if reaction is MotorReaction.LVLH:
-        return state.psi_dot
-    return state.psi_dot - state.beta_dot
+    return _rotor_rate(config.model.motor_reaction, state.rates)
 
 
 class EquationsOfMotion:
@@ -195,12 +200,7 @@ class EquationsOfMotion:
 
     def motor_power(self, rates: Vector5) -> float:
         """W, torque times the rotor rate relative to the stator."""
-        _, theta_dot, psi_dot, _, beta_dot = rates
-        if self._reaction is MotorReaction.INERTIAL:
-            return self._torque * (theta_dot + psi_dot)
-        if self._reaction is MotorReaction.LVLH:
-            return self._torque * psi_dot
-        return self._torque * (psi_dot - beta_dot)
+        return self._torque * _rotor_rate(self._reaction, rates)
 
     def __call__(self, time: float, vector: FloatArray) -> FloatArray:
         """Time derivative of the integrator vector (solve_ivp signature)."""
@@ -264,16 +264,10 @@ VELOCITY_MAP = np.array(
 """``A`` with ``v = A q'``: phi' = theta' + psi', omega = theta' + beta'."""
 
 
-def active_indices(config: Configuration) -> list[int]:
-    """Indices into (R, theta, psi, z, beta) of the integrated coordinates."""
-    layout = StateLayout.of(config)
-    return [0, 1, 2] + ([3] if layout.axial else []) + ([4] if layout.outrigger else [])
-
-
 def mass_matrix(config: Configuration, coordinates: Vector5) -> FloatArray:
     """Mass matrix in the active generalised coordinates, ``A^T M_v A`` restricted to them."""
     full = VELOCITY_MAP.T @ velocity_mass_matrix(config, coordinates) @ VELOCITY_MAP
-    active = active_indices(config)
+    active = StateLayout.of(config).active_indices
     restricted: FloatArray = full[np.ix_(active, active)]
     return restricted
 

@@ -17,9 +17,10 @@ from enum import IntEnum
 
 import numpy as np
 
-from tether_ros.core.dynamics import active_indices, kinetic_energy, mass_matrix
+from tether_ros.core.dynamics import kinetic_energy, mass_matrix
 from tether_ros.core.errors import EventRefusedError
 from tether_ros.core.kinematics import (
+    Vector3,
     com_position,
     com_velocity,
     end_material_coordinate,
@@ -28,15 +29,15 @@ from tether_ros.core.kinematics import (
     facility_position,
     facility_velocity,
     material_point_jacobian,
+    vector3,
 )
 from tether_ros.core.model import Configuration, EndBody
 from tether_ros.core.orbits import OrbitElements, elements_from_state
 from tether_ros.core.released import ReleasedBody
-from tether_ros.core.state import MotionState
+from tether_ros.core.state import MotionState, StateLayout
 from tether_ros.core.tether import FloatArray
 from tether_ros.core.velocities import PayloadVelocity, payload_velocity
 
-Vector3 = tuple[float, float, float]
 BOTH_ENDS = 3
 """``EventReport.end`` for a group that acts on both ends (as in ``PayloadEventReport.msg``)."""
 
@@ -151,16 +152,13 @@ class EventOutcome:
     released: tuple[ReleasedBody, ...] = ()
 
 
-def _vector3(vector: FloatArray) -> Vector3:
-    return (float(vector[0]), float(vector[1]), 0.0)
-
-
 RATE_NAMES = ("r_dot", "theta_dot", "psi_dot", "z_dot", "beta_dot")
 
 
 def _with_rates(state: MotionState, config: Configuration, rates: FloatArray) -> MotionState:
     """``state`` with the active coordinates' rates replaced."""
-    changes = {RATE_NAMES[index]: rate for index, rate in zip(active_indices(config), rates.tolist(), strict=True)}
+    active = StateLayout.of(config).active_indices
+    changes = {RATE_NAMES[index]: rate for index, rate in zip(active, rates.tolist(), strict=True)}
     return replace(state, **changes)
 
 
@@ -191,8 +189,8 @@ def _report(
         end2_mass_after=config_after.end2.mass,
         spin_rate_before=state_before.spin_rate,
         spin_rate_after=state_after.spin_rate,
-        com_velocity_before=_vector3(velocity_before),
-        com_velocity_after=_vector3(velocity_after),
+        com_velocity_before=vector3(velocity_before),
+        com_velocity_after=vector3(velocity_after),
         com_velocity_tangential_change=float(change @ along) / float(np.linalg.norm(along)),
         com_velocity_normal_change=float(change @ outward) / float(np.linalg.norm(outward)),
         energy_dissipated=dissipated,
@@ -217,7 +215,7 @@ def apply_captures(
     bodies = {1: config.end1, 2: config.end2}
     impulse_terms = []
     incoming_energy = 0.0
-    active = active_indices(config)
+    active = StateLayout.of(config).active_indices
     for capture in captures:
         body = bodies[capture.end]
         if body.payload_mass > 0.0 and not capture.add_mass:
@@ -287,7 +285,7 @@ def end_stop_impact(config: Configuration, state: MotionState) -> tuple[MotionSt
     """
     if not config.model.axial_drive:
         raise EventRefusedError("axial_drive", "an end-stop contact needs the axial degree of freedom")
-    active = active_indices(config)
+    active = StateLayout.of(config).active_indices
     keep = [k for k, index in enumerate(active) if index != 3]
     matrix = mass_matrix(config, state.coordinates)
     momentum = matrix @ np.array(state.rates)[active]

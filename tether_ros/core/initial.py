@@ -46,8 +46,7 @@ def hanging_orbit_rate(config: Configuration, r: float, z: float = 0.0) -> float
     needs ``theta'^2 (M R + S1) = -G_R``, slightly different from a point mass's ``mu / R^3``.
     """
     require_positive("r", r, StateValueError)
-    probe = MotionState(r=r, theta=0.0, psi=0.0, z=z, r_dot=0.0, theta_dot=0.0, psi_dot=0.0)
-    radial_gravity = -EquationsOfMotion(config, Controls(), z).gravity(probe.coordinates)[0]
+    radial_gravity = -EquationsOfMotion(config, Controls(), z).gravity((r, 0.0, 0.0, z, 0.0))[0]
     first = config.mass.first_moment_about_facility(z)
     return math.sqrt(radial_gravity / (config.total_mass * r + first))
 

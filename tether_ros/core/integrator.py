@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 
 from scipy.integrate import solve_ivp
@@ -127,13 +127,6 @@ def _end_stop_now(config: Configuration, state: MotionState, controls: Controls)
     return 0
 
 
-def _snap_to_end_stop(state: MotionState, side: int, z_max: float) -> MotionState:
-    # The root is exact to rounding; report the contact at exactly the stop.
-    values = {name: getattr(state, name) for name in state.__dataclass_fields__}
-    values["z"] = side * z_max
-    return MotionState(**values)
-
-
 EventFunction = Callable[[float, FloatArray], float]
 
 
@@ -247,9 +240,9 @@ def advance(
                 stop_side = stop_events[index][0]
                 z_max = config.model.limits.z_max
                 assert z_max is not None  # stop events exist only with end stops
-                return result(
-                    _snap_to_end_stop(final, stop_side, z_max), StepStatus.END_STOP, samples, end_stop=stop_side
-                )
+                # The root is exact to rounding; report the contact at exactly the stop.
+                snapped = replace(final, z=stop_side * z_max)
+                return result(snapped, StepStatus.END_STOP, samples, end_stop=stop_side)
             return result(final, StepStatus.TRIGGERED, samples, trigger=armed[index - len(stop_events)])
         vector = solution.y[:, -1]
         segment_start = segment_end

@@ -14,6 +14,14 @@ from tether_ros.core.model import Configuration
 from tether_ros.core.state import MotionState
 from tether_ros.core.tether import FloatArray
 
+Vector3 = tuple[float, float, float]
+"""An orbit-plane vector as the messages carry it: (x, y, 0)."""
+
+
+def vector3(vector: FloatArray) -> Vector3:
+    """``(x, y, 0)`` of an orbit-plane vector."""
+    return (float(vector[0]), float(vector[1]), 0.0)
+
 
 def _unit(angle: float) -> FloatArray:
     return np.array([math.cos(angle), math.sin(angle)])

@@ -13,6 +13,7 @@ import numpy as np
 
 from tether_ros.core.dynamics import angular_momentum, kinetic_energy, potential_energy
 from tether_ros.core.kinematics import (
+    Vector3,
     com_offset,
     com_position,
     com_velocity,
@@ -20,18 +21,12 @@ from tether_ros.core.kinematics import (
     end_velocity,
     facility_position,
     facility_velocity,
+    vector3,
 )
 from tether_ros.core.loads import root_load
 from tether_ros.core.model import Configuration
 from tether_ros.core.orbits import OrbitElements, elements_from_state
 from tether_ros.core.state import Controls, MotionState
-from tether_ros.core.tether import FloatArray
-
-Vector3 = tuple[float, float, float]
-
-
-def _vector3(vector: FloatArray) -> Vector3:
-    return (float(vector[0]), float(vector[1]), 0.0)
 
 
 @dataclass(frozen=True)
@@ -122,14 +117,14 @@ def derived_outputs(config: Configuration, state: MotionState, controls: Control
         angular_momentum=angular_momentum(config, state),
         motor_torque=controls.motor_torque,
         axial_force=controls.axial_force if config.model.axial_drive else 0.0,
-        facility_position=_vector3(facility_r),
-        facility_velocity=_vector3(facility_v),
-        com_position=_vector3(com_r),
-        com_velocity=_vector3(com_v),
-        end1_position=_vector3(ends[1][0]),
-        end1_velocity=_vector3(ends[1][1]),
-        end2_position=_vector3(ends[2][0]),
-        end2_velocity=_vector3(ends[2][1]),
+        facility_position=vector3(facility_r),
+        facility_velocity=vector3(facility_v),
+        com_position=vector3(com_r),
+        com_velocity=vector3(com_v),
+        end1_position=vector3(ends[1][0]),
+        end1_velocity=vector3(ends[1][1]),
+        end2_position=vector3(ends[2][0]),
+        end2_velocity=vector3(ends[2][1]),
         end1_papers_root_load=loads[1].papers_load,
         end2_papers_root_load=loads[2].papers_load,
         com_orbit=elements_from_state(mu, com_r, com_v, "com"),

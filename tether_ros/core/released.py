@@ -4,10 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from tether_ros.core.kinematics import Vector3, vector3
 from tether_ros.core.orbits import OrbitElements, elements_from_state, propagate_kepler
 from tether_ros.core.tether import FloatArray
-
-Vector3 = tuple[float, float, float]
 
 
 @dataclass(frozen=True)
@@ -58,7 +57,7 @@ class ReleasedBody:
             mass=self.mass,
             release_time=self.release_time,
             time=time,
-            position=(float(position[0]), float(position[1]), 0.0),
-            velocity=(float(velocity[0]), float(velocity[1]), 0.0),
+            position=vector3(position),
+            velocity=vector3(velocity),
             orbit=elements_from_state(self.mu, position, velocity, self.id),
         )

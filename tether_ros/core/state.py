@@ -107,6 +107,11 @@ class StateLayout:
         return 3 + int(self.axial) + int(self.outrigger)
 
     @property
+    def active_indices(self) -> list[int]:
+        """Indices into (R, theta, psi, z, beta) of the integrated coordinates."""
+        return [0, 1, 2] + ([3] if self.axial else []) + ([4] if self.outrigger else [])
+
+    @property
     def size(self) -> int:
         """Length of the integrator's vector: coordinates, rates and two work integrals."""
         return 2 * self.coordinate_count + 2

@@ -51,14 +51,10 @@ class ReferenceModel:
         return np.concatenate([rates, accelerations, [power, self.axial_force * z_dot]])
 
 
-def _active(layout: StateLayout) -> list[int]:
-    return [0, 1, 2] + ([3] if layout.axial else []) + ([4] if layout.outrigger else [])
-
-
 def derive_reference(config: Configuration, controls: Controls, state: MotionState) -> ReferenceModel:
     """Derive and lambdify the equations of ``config``; held coordinates are fixed at ``state``'s values."""
     layout = StateLayout.of(config)
-    active = _active(layout)
+    active = layout.active_indices
     coordinates = sympy.symbols("r theta psi z beta", real=True)
     rates = sympy.symbols("r_dot theta_dot psi_dot z_dot beta_dot", real=True)
     fixed = {coordinates[3]: state.z, rates[3]: 0.0} if not layout.axial else {}
