@@ -39,6 +39,9 @@ setup(
     entry_points={
         "console_scripts": [
             "tether = tether_ros.cli.main:main",
+            "dynamics_node = tether_ros.nodes.dynamics_node:main",
+            "controller_node = tether_ros.nodes.controller_node:main",
+            "capture_event_node = tether_ros.nodes.capture_event_node:main",
             "recorder = tether_ros.nodes.recorder:main",
             "player = tether_ros.nodes.player:main",
         ],

@@ -33,4 +33,4 @@ controller:
 integrator:
   method: DOP853
   rtol: 1.0e-10
-  atol: 1.0e-9
+  atol: 1.0e-12

@@ -46,4 +46,4 @@ events:
 integrator:
   method: DOP853
   rtol: 1.0e-10
-  atol: 1.0e-9
+  atol: 1.0e-12

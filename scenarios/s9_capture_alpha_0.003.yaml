@@ -52,4 +52,4 @@ events:                       # both payloads at once, at perigee with the tethe
 integrator:
   method: DOP853
   rtol: 1.0e-10
-  atol: 1.0e-9
+  atol: 1.0e-12

@@ -36,7 +36,7 @@ def _field_names(type_name: str) -> set[str]:
 
 
 def test_the_state_fields_fill_every_field_of_the_message(outputs: TetherOutputs) -> None:
-    assert set(state_fields(outputs, 0, 0)) == _field_names("tether_msgs/msg/TetherState")
+    assert set(state_fields(outputs, 0, 0, 0)) == _field_names("tether_msgs/msg/TetherState")
 
 
 def test_the_orbit_fields_fill_every_field_of_the_message(outputs: TetherOutputs) -> None:
@@ -56,7 +56,7 @@ def test_stamps_split_simulation_time_into_seconds_and_nanoseconds() -> None:
 @pytest.mark.parametrize(
     ("type_name", "make"),
     [
-        ("tether_msgs/msg/TetherState", lambda o: state_fields(o, 12, time_to_ns(60.0))),
+        ("tether_msgs/msg/TetherState", lambda o: state_fields(o, 12, time_to_ns(60.0), 2)),
         ("tether_msgs/msg/OrbitElements", lambda o: orbit_fields(o.com_orbit, time_to_ns(60.0))),
         ("visualization_msgs/msg/MarkerArray", lambda o: marker_fields(o, time_to_ns(60.0))),
     ],

@@ -10,12 +10,16 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import math
 from collections.abc import Mapping, Sequence
 from typing import Any
+
+from pydantic import ValidationError
 
 from tether_ros.core.control import Command
 from tether_ros.core.orbits import OrbitElements
 from tether_ros.core.outputs import TetherOutputs
+from tether_ros.core.scenario import Event, ScenarioError
 
 Fields = dict[str, Any]
 
@@ -56,9 +60,9 @@ def _xyz(vector: Sequence[float]) -> Fields:
     return {"x": float(vector[0]), "y": float(vector[1]), "z": float(vector[2]) if len(vector) > 2 else 0.0}
 
 
-def state_fields(outputs: TetherOutputs, step: int, time_ns: int) -> Fields:
+def state_fields(outputs: TetherOutputs, step: int, time_ns: int, event_count: int) -> Fields:
     """``tether_msgs/msg/TetherState`` for the state at the end of control step ``step``."""
-    fields: Fields = {"header": header_fields(time_ns), "step": step}
+    fields: Fields = {"header": header_fields(time_ns), "step": step, "event_count": event_count}
     for item in dataclasses.fields(outputs):
         if item.name not in _NOT_IN_STATE_MESSAGE:
             value = getattr(outputs, item.name)
@@ -195,3 +199,81 @@ def build_rosbags(type_name: str, fields: Mapping[str, Any]) -> Any:
         else:
             values[name] = value
     return new_message(type_name, **values)
+
+
+EVENT_KINDS = ("capture", "loss", "release")
+"""PayloadEventRequest.KIND_* in order of their values."""
+EVENT_TRIGGERS = ("time", "perigee", "end1_up", "end1_down")
+"""PayloadEventRequest.TRIGGER_* in order of their values."""
+VELOCITY_MODES = ("inertial", "relative", "ideal", "arrival_orbit")
+"""PayloadEventRequest.VELOCITY_* in order of their values."""
+
+
+def event_request_fields(event: Event, time_ns: int) -> Fields:
+    """``tether_msgs/msg/PayloadEventRequest`` for a scheduled event of the scenario (NaN: not given)."""
+    velocity = event.velocity
+    vector = velocity.vector if velocity is not None and velocity.vector is not None else (0.0, 0.0)
+    return {
+        "header": header_fields(time_ns),
+        "id": event.id,
+        "group": event.group,
+        "kind": EVENT_KINDS.index(event.kind),
+        "end": event.end,
+        "trigger": EVENT_TRIGGERS.index(event.trigger),
+        "time": event.time,
+        "mass": math.nan if event.mass is None else event.mass,
+        "fraction": math.nan if event.fraction is None else event.fraction,
+        "add_mass": event.add_mass,
+        "velocity_mode": VELOCITY_MODES.index(velocity.mode) if velocity is not None else 0,
+        "velocity": _xyz(vector),
+        "dv": velocity.dv if velocity is not None else 0.0,
+        "alpha": velocity.alpha if velocity is not None else 0.0,
+        "arrival_apogee": math.nan if velocity is None or velocity.apogee is None else velocity.apogee,
+        "separation_velocity": _xyz(event.separation_velocity),
+    }
+
+
+def event_from_request(message: Any) -> Event:
+    """The scenario event a request message describes (rclpy or rosbags message), validated by the schema.
+
+    Raises :class:`~tether_ros.core.scenario.ScenarioError` naming the bad field.
+    """
+
+    def optional(value: float) -> float | None:
+        return None if math.isnan(value) else float(value)
+
+    def index(table: tuple[str, ...], value: int, name: str) -> str:
+        if not 0 <= value < len(table):
+            raise ScenarioError(f"event request {message.id!r}: {name}: unknown value {value}")
+        return table[value]
+
+    kind = index(EVENT_KINDS, message.kind, "kind")
+    document: Fields = {
+        "id": message.id,
+        "kind": kind,
+        "end": int(message.end),
+        "trigger": index(EVENT_TRIGGERS, message.trigger, "trigger"),
+        "time": float(message.time),
+        "group": message.group,
+        "add_mass": bool(message.add_mass),
+        "separation_velocity": [float(message.separation_velocity.x), float(message.separation_velocity.y)],
+    }
+    for name in ("mass", "fraction"):
+        if (value := optional(getattr(message, name))) is not None:
+            document[name] = value
+    if kind == "capture":
+        mode = index(VELOCITY_MODES, message.velocity_mode, "velocity_mode")
+        velocity: Fields = {"mode": mode, "dv": float(message.dv), "alpha": float(message.alpha)}
+        if mode in ("inertial", "relative"):
+            velocity["vector"] = [float(message.velocity.x), float(message.velocity.y)]
+        if (apogee := optional(message.arrival_apogee)) is not None:
+            velocity["apogee"] = apogee
+        document["velocity"] = velocity
+    try:
+        return Event.model_validate(document)
+    except ValidationError as error:
+        problems = "; ".join(
+            f"{'.'.join(str(part) for part in problem['loc']) or 'request'}: {problem['msg']}"
+            for problem in error.errors()
+        )
+        raise ScenarioError(f"event request {message.id!r}: {problems}") from None

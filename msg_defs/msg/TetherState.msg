@@ -4,6 +4,7 @@
 
 std_msgs/Header header         # stamp = simulation time; frame_id = "eci"
 uint64 step                    # 1, index of the control step this state ends (0 = initial state)
+uint32 event_count             # 1, payload events applied since t = 0 (a controller waits for their reports)
 
 # Generalised coordinates and their rates
 float64 r                      # m, distance of the central facility from Earth's centre

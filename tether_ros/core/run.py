@@ -51,6 +51,8 @@ class Run:
     step: int = 0
     status: RunStatus = RunStatus.RUNNING
     nfev: int = 0
+    event_count: int = 0
+    """Payload events applied since t = 0."""
     controls: Controls = field(default_factory=Controls)
 
     def __post_init__(self) -> None:

@@ -251,7 +251,7 @@ class Event(_Section):
 class Integrator(_Section):
     method: Literal["DOP853", "RK45", "Radau", "LSODA"] = "DOP853"
     rtol: Annotated[float, Field(gt=0.0, lt=1.0)] = 1e-10
-    atol: Annotated[float, Field(gt=0.0)] = 1e-9
+    atol: Annotated[float, Field(gt=0.0)] = 1e-12
 
 
 class Time(_Section):

@@ -85,7 +85,7 @@ class _Recorder:
 def _publish_state(recorder: _Recorder, run: Run, time_ns: int) -> None:
     outputs = run.outputs()
     recorder.write(topics.CLOCK, convert.clock_fields(time_ns), time_ns)
-    recorder.write(topics.STATE, convert.state_fields(outputs, run.step, time_ns), time_ns)
+    recorder.write(topics.STATE, convert.state_fields(outputs, run.step, time_ns, run.event_count), time_ns)
     for elements in (outputs.com_orbit, outputs.facility_orbit):
         recorder.write(topics.ORBIT, convert.orbit_fields(elements, time_ns), time_ns)
     if run.step % run.setup.scenario.publish.markers_every == 0:

@@ -1,0 +1,147 @@
+"""What every tether_ros node shares: QoS from the topic table, declared parameters, a clean main().
+
+Parameters are declared with a description and, for numbers, a range, so ``ros2 param describe`` tells a
+user what each one means and a ROS parameter file (``--ros-args --params-file FILE``) that sets one out of
+range is refused at start-up by rclpy itself.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+)
+
+from tether_ros.bags.qos import QosProfile
+from tether_ros.core.scenario import Scenario, ScenarioError, load_scenario
+
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_USAGE = 2
+
+_HISTORY = {"keep_last": HistoryPolicy.KEEP_LAST, "keep_all": HistoryPolicy.KEEP_ALL}
+_RELIABILITY = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
+_DURABILITY = {"volatile": DurabilityPolicy.VOLATILE, "transient_local": DurabilityPolicy.TRANSIENT_LOCAL}
+
+
+class NodeConfigurationError(ValueError):
+    """A node parameter that cannot be used; the message names the parameter."""
+
+
+def rclpy_qos(profile: QosProfile) -> QoSProfile:
+    """The rclpy profile for one of the project's topic profiles."""
+    return QoSProfile(
+        history=_HISTORY[profile.history],
+        depth=profile.depth,
+        reliability=_RELIABILITY[profile.reliability],
+        durability=_DURABILITY[profile.durability],
+    )
+
+
+def declare(
+    node: Node,
+    name: str,
+    default: Any,
+    description: str,
+    *,
+    minimum: float | None = None,
+    maximum: float | None = None,
+    read_only: bool = True,
+) -> Any:
+    """Declare a parameter with its description and range; return its value."""
+    descriptor = ParameterDescriptor(description=description, read_only=read_only)
+    if isinstance(default, bool) or (minimum is None and maximum is None):
+        pass
+    elif isinstance(default, int):
+        descriptor.integer_range = [
+            IntegerRange(from_value=int(minimum or 0), to_value=int(maximum or 2**31 - 1), step=0)
+        ]
+    elif isinstance(default, float):
+        descriptor.floating_point_range = [
+            FloatingPointRange(from_value=float(minimum or 0.0), to_value=float(maximum or 1e300), step=0.0)
+        ]
+    return node.declare_parameter(name, default, descriptor).value
+
+
+def scenario_parameter(node: Node) -> Scenario:
+    """Declare and load the ``scenario`` parameter (path of the scenario YAML every node reads)."""
+    path = declare(node, "scenario", "", "path of the scenario YAML file (shared/architecture.md, Scenarios)")
+    if not path:
+        raise NodeConfigurationError("parameter 'scenario' is required: the path of a scenario YAML file")
+    try:
+        return load_scenario(path)
+    except ScenarioError as error:
+        raise NodeConfigurationError(f"parameter 'scenario': {error}") from None
+
+
+def help_parser(program: str, description: str, parameters: Sequence[tuple[str, str]]) -> argparse.ArgumentParser:
+    """``--help`` for a node: it names the parameters, which are set with ``--ros-args -p name:=value``."""
+    epilog = "parameters (set with --ros-args -p NAME:=VALUE or --params-file FILE):\n" + "\n".join(
+        f"  {name:<26} {text}" for name, text in parameters
+    )
+    return argparse.ArgumentParser(
+        prog=program, description=description, epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+
+
+def run_node(
+    program: str,
+    description: str,
+    parameters: Sequence[tuple[str, str]],
+    make_node: Callable[[], Node],
+    argv: Sequence[str] | None = None,
+) -> int:
+    """Parse ``--help``, start rclpy, spin the node until it finishes or a signal arrives, shut down cleanly.
+
+    A node finishes by setting ``node.exit_code`` (an int); SIGINT and SIGTERM end the spin with status 0
+    after ``node.on_shutdown()`` (if defined) has run.
+    """
+    arguments = list(sys.argv[1:] if argv is None else argv)
+    ros_arguments = arguments[arguments.index("--ros-args") :] if "--ros-args" in arguments else []
+    own_arguments = arguments[: len(arguments) - len(ros_arguments)]
+    help_parser(program, description, parameters).parse_args(own_arguments)
+
+    rclpy.init(args=[program, *ros_arguments], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop_requested = False
+
+    def request_stop(signum: int, frame: object) -> None:
+        del signum, frame
+        nonlocal stop_requested
+        stop_requested = True
+
+    signal.signal(signal.SIGINT, request_stop)
+    signal.signal(signal.SIGTERM, request_stop)
+    node: Node | None = None
+    # One executor for the whole run: rclpy.spin_once(node) would add and remove the node every call.
+    executor = SingleThreadedExecutor()
+    try:
+        node = make_node()
+        executor.add_node(node)
+        while rclpy.ok() and not stop_requested and getattr(node, "exit_code", None) is None:
+            executor.spin_once(timeout_sec=0.1)
+        on_shutdown = getattr(node, "on_shutdown", None)
+        if on_shutdown is not None:
+            on_shutdown()
+        code = getattr(node, "exit_code", None)
+        return EXIT_OK if code is None else int(code)
+    except NodeConfigurationError as error:
+        print(f"{program}: error: {error}", file=sys.stderr)
+        return EXIT_USAGE
+    finally:
+        executor.shutdown()
+        if node is not None:
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()

@@ -1,0 +1,117 @@
+"""controller_node: turns each /tether/state into the TetherCommand for the next control step.
+
+Modes (combinable, from the scenario's ``controller`` section): ``constant`` (open loop), ``spin_rate``
+(PI on the inertial spin rate or a tip speed, within tau_max and P_max, no wind-up) and ``axial_reset``
+(returns the facility to the centre of mass within F_max). On an event report it switches to the modes the
+scenario's ``on_event`` names. Commands never exceed the limits. In lockstep, a state that says more events
+were applied than the node has seen reports of is held until those reports arrive, so the mode switch
+happens at the same step in every run.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from tether_msgs.msg import PayloadEventReport, TetherCommand, TetherState
+
+from tether_ros import convert, topics
+from tether_ros.core.build import build_run
+from tether_ros.core.control import Controller
+from tether_ros.core.errors import ModelParameterError, StateValueError
+from tether_ros.core.model import Configuration, EndBody
+from tether_ros.core.run import control_inputs
+from tether_ros.core.state import MotionState
+from tether_ros.nodes.common import NodeConfigurationError, declare, rclpy_qos, run_node
+from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
+
+NODE_NAME = "controller_node"
+RETRY_PERIOD_S = 0.01
+KIND_NAMES = ("capture", "loss", "release")
+"""PayloadEventRequest.KIND_* in order."""
+
+PARAMETERS = (
+    ("scenario", "path of the scenario YAML (its controller section, actuators and bodies)"),
+    ("command_subscribers", "publish the first command once /tether/command has this many subscribers"),
+)
+
+_COORDINATES = ("r", "theta", "psi", "z", "beta", "r_dot", "theta_dot", "psi_dot", "z_dot", "beta_dot")
+
+
+def motion_state(message: TetherState) -> MotionState:
+    """The core state a TetherState message describes."""
+    stamp = message.header.stamp
+    return MotionState(time=stamp.sec + stamp.nanosec * 1e-9, **{name: getattr(message, name) for name in _COORDINATES})
+
+
+def with_end_masses(configuration: Configuration, end1_mass: float, end2_mass: float) -> Configuration:
+    """The controller's plant model with the end masses the state reports (after events)."""
+    if configuration.end1.mass == end1_mass and configuration.end2.mass == end2_mass:
+        return configuration
+    return Configuration(
+        configuration.model,
+        EndBody(0.0, end1_mass, configuration.end1.radius),
+        EndBody(0.0, end2_mass, configuration.end2.radius),
+    )
+
+
+class ControllerNode(Node):
+    def __init__(self) -> None:
+        super().__init__(NODE_NAME, parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        scenario = load_scenario_parameter(self)
+        self.command_subscribers = declare(
+            self, "command_subscribers", 1, "subscribers of /tether/command to wait for", minimum=0, maximum=100
+        )
+        try:
+            setup = build_run(scenario)
+        except (ModelParameterError, StateValueError) as error:
+            raise NodeConfigurationError(f"parameter 'scenario': {error}") from None
+        self.control_step = scenario.control_step
+        self.step_count = setup.step_count
+        self.configuration = setup.configuration
+        self.controller = Controller(setup.controller)
+        self.reports_seen = 0
+        self.held: TetherState | None = None
+        self.publisher = self.create_publisher(TetherCommand, topics.COMMAND.name, rclpy_qos(topics.COMMAND.qos))
+        self.create_subscription(TetherState, topics.STATE.name, self.on_state, rclpy_qos(topics.STATE.qos))
+        self.create_subscription(PayloadEventReport, topics.EVENTS.name, self.on_event, rclpy_qos(topics.EVENTS.qos))
+        # A wall-clock timer: simulation time stands still while the dynamics waits for this command.
+        self.create_timer(RETRY_PERIOD_S, self.retry_held, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def on_event(self, report: PayloadEventReport) -> None:
+        self.reports_seen += 1
+        kind = KIND_NAMES[report.kind] if report.kind < len(KIND_NAMES) else "unknown"
+        self.controller.on_event(kind)
+        self.get_logger().info(f"event {report.id!r} ({kind}): modes now {'+'.join(self.controller.modes)}")
+        self.retry_held()
+
+    def on_state(self, message: TetherState) -> None:
+        self.held = message
+        self.retry_held()
+
+    def retry_held(self) -> None:
+        message = self.held
+        if message is None or message.event_count > self.reports_seen:
+            return
+        if self.publisher.get_subscription_count() < self.command_subscribers:
+            return
+        self.held = None
+        if message.step >= self.step_count:
+            return  # the final state: no step follows it
+        self.configuration = with_end_masses(self.configuration, message.end1_mass, message.end2_mass)
+        inputs = control_inputs(self.configuration, motion_state(message))
+        command = self.controller.command(inputs, self.control_step)
+        time_ns = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+        fields = convert.command_fields(command, message.step + 1, time_ns)
+        self.publisher.publish(convert.fill_rclpy(TetherCommand(), fields))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    return run_node(NODE_NAME, __doc__ or "", PARAMETERS, ControllerNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
