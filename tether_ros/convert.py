@@ -17,8 +17,10 @@ from typing import Any
 from pydantic import ValidationError
 
 from tether_ros.core.control import Command
+from tether_ros.core.events import EventReport
 from tether_ros.core.orbits import OrbitElements
 from tether_ros.core.outputs import TetherOutputs
+from tether_ros.core.released import ReleasedBodyState
 from tether_ros.core.scenario import Event, ScenarioError
 
 Fields = dict[str, Any]
@@ -277,3 +279,35 @@ def event_from_request(message: Any) -> Event:
             for problem in error.errors()
         )
         raise ScenarioError(f"event request {message.id!r}: {problems}") from None
+
+
+def event_report_fields(report: EventReport, time_ns: int) -> Fields:
+    """``tether_msgs/msg/PayloadEventReport``; ``time_ns`` is the event's instant."""
+    fields: Fields = {"header": header_fields(time_ns)}
+    for item in dataclasses.fields(report):
+        value = getattr(report, item.name)
+        if isinstance(value, OrbitElements):
+            fields[item.name] = orbit_fields(value, time_ns)
+        elif isinstance(value, tuple):
+            fields[item.name] = _xyz(value)
+        elif isinstance(value, str):
+            fields[item.name] = value
+        elif isinstance(value, int):  # the end, and the kind (an IntEnum)
+            fields[item.name] = int(value)
+        else:
+            fields[item.name] = float(value)
+    return fields
+
+
+def released_fields(body: ReleasedBodyState, time_ns: int) -> Fields:
+    """``tether_msgs/msg/ReleasedBody`` of a departed body propagated to ``time_ns``."""
+    return {
+        "header": header_fields(time_ns),
+        "id": body.id,
+        "end": body.end,
+        "mass": body.mass,
+        "release_time": body.release_time,
+        "position": _xyz(body.position),
+        "velocity": _xyz(body.velocity),
+        "orbit": orbit_fields(body.orbit, time_ns),
+    }

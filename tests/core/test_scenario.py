@@ -138,3 +138,13 @@ def test_the_canonical_yaml_reads_back_to_the_same_scenario() -> None:
 def test_every_shipped_scenario_is_valid(path: Path) -> None:
     scenario = load_scenario(path)
     assert scenario.name == path.stem
+
+
+def test_events_of_one_group_must_share_their_trigger() -> None:
+    document = _minimal()
+    document["events"] = [
+        {"id": "a", "kind": "loss", "end": 1, "fraction": 0.5, "group": "g", "time": 10.0},
+        {"id": "b", "kind": "loss", "end": 2, "fraction": 0.5, "group": "g", "time": 20.0},
+    ]
+    with pytest.raises(ScenarioError, match=r"events.1.time: differs from 'a' in the same group 'g'"):
+        parse_scenario(document, "case.yaml")

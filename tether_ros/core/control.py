@@ -131,9 +131,7 @@ def spin_rate_torque(
     saturated = torque != unlimited
     if saturated and error * unlimited > 0.0:
         candidate_integral = integral
-        torque = limit_torque(
-            proportional + inputs.spin_inertia * omega**2 * integral, limits, inputs.motor_rate
-        )
+        torque = limit_torque(proportional + inputs.spin_inertia * omega**2 * integral, limits, inputs.motor_rate)
     return torque, candidate_integral
 
 
@@ -153,9 +151,7 @@ def axial_reset_force(inputs: ControlInputs, gains: AxialResetGains, limits: Act
     separation = inputs.z - axial_reset_target_z(inputs, limits)
     omega = gains.natural_frequency
     acceleration = (
-        -(inputs.spin_rate**2) * separation
-        - 2.0 * gains.damping_ratio * omega * inputs.z_dot
-        - omega**2 * separation
+        -(inputs.spin_rate**2) * separation - 2.0 * gains.damping_ratio * omega * inputs.z_dot - omega**2 * separation
     )
     return limit_force(reduced_mass * acceleration, limits)
 

@@ -8,15 +8,26 @@ inside the step are applied at their exact instants and the integration goes on 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 
 from tether_ros.core.build import RunSetup
 from tether_ros.core.control import ControlInputs
+from tether_ros.core.dynamics import motor_rate
+from tether_ros.core.errors import EventRefusedError
+from tether_ros.core.events import EventReport
 from tether_ros.core.integrator import StepStatus, advance
 from tether_ros.core.model import Configuration
 from tether_ros.core.outputs import TetherOutputs, derived_outputs
+from tether_ros.core.released import ReleasedBody
+from tether_ros.core.scenario import Event
+from tether_ros.core.schedule import EventGroup, apply_group, group_events
 from tether_ros.core.state import Controls, MotionState
+from tether_ros.core.triggers import TimeTrigger
+
+TIME_RESOLUTION_S = 1e-9
+"""s; a step whose remaining length is below this is complete (simulation time is kept in ns)."""
 
 
 class RunStatus(StrEnum):
@@ -32,6 +43,15 @@ class RunFinishedError(RuntimeError):
 
 
 @dataclass(frozen=True)
+class EventRefusal:
+    """A scheduled or requested event that could not be applied when its trigger came."""
+
+    id: str
+    time: float
+    reason: str
+
+
+@dataclass(frozen=True)
 class StepReport:
     step: int
     """The control step that ended here."""
@@ -41,11 +61,18 @@ class StepReport:
     status: RunStatus
     nfev: int
     """Right-hand-side evaluations spent on the step."""
+    events: tuple[EventReport, ...] = ()
+    """Events applied during the step, in order."""
+    released: tuple[ReleasedBody, ...] = ()
+    """Bodies that left the tether during the step."""
+    refusals: tuple[EventRefusal, ...] = ()
 
 
 @dataclass
 class Run:
     setup: RunSetup
+    schedule_scenario_events: bool = True
+    """False when the events arrive as requests instead (the dynamics node gets them from capture_event_node)."""
     configuration: Configuration = field(init=False)
     state: MotionState = field(init=False)
     step: int = 0
@@ -54,10 +81,27 @@ class Run:
     event_count: int = 0
     """Payload events applied since t = 0."""
     controls: Controls = field(default_factory=Controls)
+    pending: list[EventGroup] = field(init=False)
+    """Event groups whose trigger has not come yet."""
+    released: list[ReleasedBody] = field(default_factory=list)
+    """Every body that has left the tether, in order."""
 
     def __post_init__(self) -> None:
         self.configuration = self.setup.configuration
         self.state = self.setup.initial_state
+        self.pending = []
+        if self.schedule_scenario_events:
+            self.request(self.setup.scenario.events)
+
+    def request(self, events: Sequence[Event]) -> None:
+        """Schedule events; one that names the group of a pending group joins it."""
+        for event in events:
+            key = event.group or event.id
+            index = next((i for i, group in enumerate(self.pending) if group.id == key), None)
+            if index is None:
+                self.pending.append(group_events([event])[0])
+            else:
+                (self.pending[index],) = group_events([*self.pending[index].events, event])
 
     @property
     def step_count(self) -> int:
@@ -87,36 +131,64 @@ class Run:
             raise RunFinishedError(f"the run has ended ({self.status.value}) at step {self.step}")
         target_s = self.step_end_ns(self.step + 1) / 1e9
         spent = 0
-        while self.state.time < target_s:
+        applied: list[EventReport] = []
+        released: list[ReleasedBody] = []
+        refusals: list[EventRefusal] = []
+        while True:
+            triggers = [group.trigger for group in self.pending]
+            remaining = target_s - self.state.time
+            if remaining < TIME_RESOLUTION_S and not self._due_now():
+                break
             result = advance(
-                self.configuration, self.state, controls, target_s - self.state.time, settings=self.setup.integrator
+                self.configuration,
+                self.state,
+                controls,
+                max(remaining, TIME_RESOLUTION_S),
+                settings=self.setup.integrator,
+                triggers=triggers,
             )
             spent += result.nfev
             self.state = result.state
             if result.status is StepStatus.END_STOP:
                 self.status = RunStatus.END_STOP
                 break
+            if result.status is StepStatus.TRIGGERED:
+                group = next(group for group in self.pending if group.trigger is result.trigger)
+                self.pending.remove(group)
+                try:
+                    outcome = apply_group(self.configuration, self.state, group)
+                except EventRefusedError as error:
+                    refusals.append(EventRefusal(group.id, self.state.time, str(error)))
+                    continue
+                self.configuration, self.state = outcome.configuration, outcome.state
+                self.event_count += 1
+                applied.append(outcome.report)
+                released.extend(outcome.released)
+        self.released.extend(released)
         self.controls = controls
         self.step += 1
         self.nfev += spent
         if self.status is RunStatus.RUNNING and self.step >= self.step_count:
             self.status = RunStatus.COMPLETED
-        return StepReport(self.step, self.time_ns, self.outputs(), self.status, spent)
+        return StepReport(
+            self.step, self.time_ns, self.outputs(), self.status, spent, tuple(applied), tuple(released),
+            tuple(refusals),
+        )  # fmt: skip
+
+    def _due_now(self) -> bool:
+        """A time-triggered group is due at the present instant (the end of the step counts)."""
+        return any(
+            isinstance(group.trigger, TimeTrigger) and group.trigger.time <= self.state.time for group in self.pending
+        )
 
 
 def control_inputs(configuration: Configuration, state: MotionState) -> ControlInputs:
     """What the controller measures, from the configuration it knows and the state it is sent."""
     mass = configuration.mass
-    reaction = configuration.model.motor_reaction.value
-    motor_rate = {
-        "inertial": state.spin_rate,
-        "lvlh": state.psi_dot,
-        "outrigger": state.psi_dot - state.beta_dot,
-    }[reaction]
     facility_mass = configuration.total_mass - mass.carried_mass
     return ControlInputs(
         spin_rate=state.spin_rate,
-        motor_rate=motor_rate,
+        motor_rate=motor_rate(configuration, state),
         spin_inertia=mass.second_moment_about_facility(state.z) + mass.spin_inertia,
         z=state.z,
         z_dot=state.z_dot,

@@ -312,10 +312,19 @@ class Scenario(_Section):
         if "axial_reset" in wanted_modes and not self.axial_drive:
             raise _KeyedError("axial_drive", "controller mode axial_reset needs axial_drive: true")
         seen: set[str] = set()
+        first_of_group: dict[str, Event] = {}
         for index, event in enumerate(self.events):
             if event.id in seen:
                 raise _KeyedError(f"events.{index}.id", f"duplicate id {event.id!r}")
             seen.add(event.id)
+            if not event.group:
+                continue
+            first = first_of_group.setdefault(event.group, event)
+            for key in ("kind", "trigger", "time"):
+                if getattr(event, key) != getattr(first, key):
+                    raise _KeyedError(
+                        f"events.{index}.{key}", f"differs from {first.id!r} in the same group {event.group!r}"
+                    )
         return self
 
 

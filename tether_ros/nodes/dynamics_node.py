@@ -18,16 +18,25 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock as ClockMessage
-from tether_msgs.msg import OrbitElements, PayloadEventRequest, TetherCommand, TetherState
+from tether_msgs.msg import (
+    OrbitElements,
+    PayloadEventReport,
+    PayloadEventRequest,
+    ReleasedBody,
+    TetherCommand,
+    TetherState,
+)
 from visualization_msgs.msg import MarkerArray
 
 from tether_ros import convert, topics
 from tether_ros.core.build import build_run
 from tether_ros.core.errors import ModelParameterError, StateValueError
-from tether_ros.core.run import Run, RunStatus
+from tether_ros.core.run import Run, RunStatus, StepReport
+from tether_ros.core.scenario import ScenarioError
 from tether_ros.core.state import Controls
 from tether_ros.nodes.common import EXIT_FAILED, EXIT_OK, NodeConfigurationError, declare, rclpy_qos, run_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
+from tether_ros.runner import outbox
 
 NODE_NAME = "dynamics_node"
 ACK_TIMEOUT_S = 10.0
@@ -42,7 +51,6 @@ PARAMETERS = (
     ("state_subscribers", "start once /tether/state has this many subscribers (controller, recorder, ...)"),
     ("wait_for_recorder", "also wait until every published topic has a subscriber (the runner sets it)"),
     ("expected_event_requests", "lockstep: scheduled event requests to hold before the first step"),
-    ("markers_every", "publish the MarkerArray every this many steps"),
     ("progress_interval", "wall seconds between 'PROGRESS <t> <events>' lines on stdout (0: none)"),
 )
 
@@ -62,32 +70,34 @@ class DynamicsNode(Node):
         self.expected_requests = declare(
             self, "expected_event_requests", 0, "scheduled event requests to hold first", minimum=0, maximum=100000
         )
-        self.markers_every = declare(
-            self, "markers_every", scenario.publish.markers_every, "steps between markers", minimum=1, maximum=10**9
-        )
         self.progress_interval = declare(
             self, "progress_interval", 0.0, "wall s between progress lines on stdout", minimum=0.0
         )
         self.last_progress = 0.0
         self.last_wait_report = time.monotonic()
         try:
-            self.run = Run(build_run(scenario))
+            # Events come from capture_event_node as requests, not from the scenario file.
+            self.run = Run(build_run(scenario), schedule_scenario_events=False)
         except (ModelParameterError, StateValueError) as error:
             raise NodeConfigurationError(f"parameter 'scenario': {error}") from None
         self.exit_code: int | None = None
         self.started = False
         self.commands: dict[int, Controls] = {}
         self.latest = Controls()
-        self.requests: list[PayloadEventRequest] = []
+        self.request_ids: set[str] = set()
 
+        self.message_types = {
+            topics.CLOCK.name: ClockMessage,
+            topics.STATE.name: TetherState,
+            topics.ORBIT.name: OrbitElements,
+            topics.MARKERS.name: MarkerArray,
+            topics.EVENTS.name: PayloadEventReport,
+            topics.RELEASED.name: ReleasedBody,
+        }
         self.publishers_by_topic = {
-            topic.name: self.create_publisher(message_type, topic.name, rclpy_qos(topic.qos))
-            for topic, message_type in (
-                (topics.CLOCK, ClockMessage),
-                (topics.STATE, TetherState),
-                (topics.ORBIT, OrbitElements),
-                (topics.MARKERS, MarkerArray),
-            )
+            topic.name: self.create_publisher(self.message_types[topic.name], topic.name, rclpy_qos(topic.qos))
+            for topic in topics.ALL_TOPICS
+            if topic.name in self.message_types
         }
         self.create_subscription(TetherCommand, topics.COMMAND.name, self.on_command, rclpy_qos(topics.COMMAND.qos))
         self.create_subscription(
@@ -107,8 +117,8 @@ class DynamicsNode(Node):
             missing.append(f"{topics.STATE.name} subscribers {counts[topics.STATE.name]}/{self.state_subscribers}")
         if self.wait_for_recorder:
             missing += [f"a subscriber on {name}" for name, count in counts.items() if count < 1]
-        if self.mode == "lockstep" and len(self.requests) < self.expected_requests:
-            missing.append(f"event requests {len(self.requests)}/{self.expected_requests}")
+        if self.mode == "lockstep" and len(self.request_ids) < self.expected_requests:
+            missing.append(f"event requests {len(self.request_ids)}/{self.expected_requests}")
         return missing
 
     def try_start(self) -> None:
@@ -140,8 +150,17 @@ class DynamicsNode(Node):
             self.step_if_ready()
 
     def on_request(self, message: PayloadEventRequest) -> None:
-        self.requests.append(message)
-        self.get_logger().info(f"event request {message.id!r} received ({len(self.requests)} held)")
+        try:
+            event = convert.event_from_request(message)
+        except ScenarioError as error:
+            self.get_logger().error(f"refused: {error}")
+            return
+        if event.id in self.request_ids:
+            self.get_logger().warning(f"ignoring a second request with id {event.id!r}")
+            return
+        self.request_ids.add(event.id)
+        self.run.request([event])
+        self.get_logger().info(f"event request {event.id!r} scheduled ({len(self.request_ids)} received)")
 
     # ---------------------------------------------------------------- stepping
     def step_if_ready(self) -> None:
@@ -153,8 +172,10 @@ class DynamicsNode(Node):
             self.advance(self.latest)
 
     def advance(self, controls: Controls) -> None:
-        self.run.advance(controls)
-        self.publish_state()
+        report = self.run.advance(controls)
+        for refusal in report.refusals:
+            self.get_logger().error(f"event {refusal.id!r} refused at t = {refusal.time:.6f} s: {refusal.reason}")
+        self.publish_state(report)
         if self.run.status is not RunStatus.RUNNING:
             self.finish()
         if self.progress_interval > 0.0:
@@ -163,23 +184,10 @@ class DynamicsNode(Node):
                 self.last_progress = now
                 print(f"PROGRESS {self.run.time_ns / 1e9:.3f} {self.run.event_count}", flush=True)
 
-    def publish_state(self) -> None:
-        time_ns = self.run.time_ns
-        outputs = self.run.outputs()
-        publish = self.publishers_by_topic
-        publish[topics.CLOCK.name].publish(convert.fill_rclpy(ClockMessage(), convert.clock_fields(time_ns)))
-        state = convert.fill_rclpy(
-            TetherState(), convert.state_fields(outputs, self.run.step, time_ns, self.run.event_count)
-        )
-        publish[topics.STATE.name].publish(state)
-        for elements in (outputs.com_orbit, outputs.facility_orbit):
-            publish[topics.ORBIT.name].publish(
-                convert.fill_rclpy(OrbitElements(), convert.orbit_fields(elements, time_ns))
-            )
-        if self.run.step % self.markers_every == 0:
-            publish[topics.MARKERS.name].publish(
-                convert.fill_rclpy(MarkerArray(), convert.marker_fields(outputs, time_ns))
-            )
+    def publish_state(self, report: StepReport | None = None) -> None:
+        for topic, fields in outbox.boundary_messages(self.run, report):
+            message = convert.fill_rclpy(self.message_types[topic.name](), fields)
+            self.publishers_by_topic[topic.name].publish(message)
 
     def finish(self) -> None:
         for name, publisher in self.publishers_by_topic.items():

@@ -16,11 +16,13 @@ from tether_ros import convert, topics
 from tether_ros.bags.errors import BagExistsError
 from tether_ros.bags.types import serialize
 from tether_ros.bags.writer import BagWriter, WriterOptions
+from tether_ros.convert import EVENT_KINDS
 from tether_ros.core.build import build_run
 from tether_ros.core.control import Controller
-from tether_ros.core.run import Run, RunStatus
+from tether_ros.core.run import EventRefusal, Run, RunStatus
 from tether_ros.core.scenario import Scenario, scenario_to_yaml
 from tether_ros.core.state import Controls
+from tether_ros.runner import outbox
 from tether_ros.runner.progress import Progress
 
 SCENARIO_KEY = "tether_ros.scenario"
@@ -39,6 +41,7 @@ class RunSummary:
     nfev: int
     events: int
     message_count: int
+    refusals: tuple[EventRefusal, ...] = ()
 
     @property
     def real_time_factor(self) -> float:
@@ -82,16 +85,6 @@ class _Recorder:
         self.bag.write(topic.name, serialize(message, topic.type_name), log_time_ns, publish_ns)
 
 
-def _publish_state(recorder: _Recorder, run: Run, time_ns: int) -> None:
-    outputs = run.outputs()
-    recorder.write(topics.CLOCK, convert.clock_fields(time_ns), time_ns)
-    recorder.write(topics.STATE, convert.state_fields(outputs, run.step, time_ns, run.event_count), time_ns)
-    for elements in (outputs.com_orbit, outputs.facility_orbit):
-        recorder.write(topics.ORBIT, convert.orbit_fields(elements, time_ns), time_ns)
-    if run.step % run.setup.scenario.publish.markers_every == 0:
-        recorder.write(topics.MARKERS, convert.marker_fields(outputs, time_ns), time_ns)
-
-
 def run_headless(scenario: Scenario, output: Path | str, progress: Progress | None = None) -> RunSummary:
     """Run ``scenario`` to its end (or an end stop) and write the bag ``output``; refuses an existing bag."""
     output = Path(output)
@@ -102,20 +95,26 @@ def run_headless(scenario: Scenario, output: Path | str, progress: Progress | No
     controller = Controller(setup.controller)
     started = time.monotonic()
     bag = BagWriter(output, writer_options(scenario, "headless"))
+    refusals: list[EventRefusal] = []
     with bag:
         recorder = _Recorder(bag, scenario)
-        _publish_state(recorder, run, 0)
+        for topic, fields in outbox.event_requests(scenario) + outbox.boundary_messages(run):
+            recorder.write(topic, fields, 0)
         while run.status is RunStatus.RUNNING:
             time_ns = run.time_ns
             command = controller.command(run.control_inputs(), scenario.control_step)
             recorder.write(topics.COMMAND, convert.command_fields(command, run.step + 1, time_ns), time_ns)
             report = run.advance(Controls(command.motor_torque, command.axial_force))
-            _publish_state(recorder, run, report.time_ns)
+            for topic, fields in outbox.boundary_messages(run, report):
+                recorder.write(topic, fields, report.time_ns)
+            for event in report.events:
+                controller.on_event(EVENT_KINDS[event.kind])
+            refusals.extend(report.refusals)
             if progress is not None:
-                progress.update(report.time_ns / 1e9, 0)
+                progress.update(report.time_ns / 1e9, run.event_count)
         bag.set_custom_data(RUN_STATUS_KEY, run.status.value)
     if progress is not None:
-        progress.finish(run.time_ns / 1e9, 0)
+        progress.finish(run.time_ns / 1e9, run.event_count)
     return RunSummary(
         bag_dir=output,
         status=run.status,
@@ -123,6 +122,7 @@ def run_headless(scenario: Scenario, output: Path | str, progress: Progress | No
         simulated_s=run.time_ns / 1e9,
         wall_s=time.monotonic() - started,
         nfev=run.nfev,
-        events=0,
+        events=run.event_count,
         message_count=bag.message_count,
+        refusals=tuple(refusals),
     )

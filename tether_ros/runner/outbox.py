@@ -1,0 +1,44 @@
+"""What is published at each step boundary, in order: one list that the dynamics node and headless share.
+
+At the boundary that ends step ``k``: ``/clock``, the reports of the events applied during the step and the
+bodies they released, the state, the orbits (centre of mass, facility, and every released body every
+``released_every`` steps), the released bodies' tracks, and the markers every ``markers_every`` steps.
+"""
+
+from __future__ import annotations
+
+from tether_ros import convert, topics
+from tether_ros.convert import Fields
+from tether_ros.core.run import Run, StepReport
+from tether_ros.core.scenario import Scenario
+
+Message = tuple[topics.Topic, Fields]
+
+
+def event_requests(scenario: Scenario) -> list[Message]:
+    """The scheduled events as requests, as capture_event_node publishes them at start."""
+    return [(topics.EVENT_REQUESTS, convert.event_request_fields(event, 0)) for event in scenario.events]
+
+
+def boundary_messages(run: Run, report: StepReport | None = None) -> list[Message]:
+    """Messages for the boundary the run is at: the initial state (``report`` None) or the end of a step."""
+    time_ns = run.time_ns
+    publish = run.setup.scenario.publish
+    outputs = report.outputs if report is not None else run.outputs()
+    messages: list[Message] = [(topics.CLOCK, convert.clock_fields(time_ns))]
+    if report is not None:
+        for event in report.events:
+            messages.append((topics.EVENTS, convert.event_report_fields(event, convert.time_to_ns(event.time))))
+        for body in report.released:
+            messages.append((topics.RELEASED, convert.released_fields(body.state_at(body.release_time), time_ns)))
+    messages.append((topics.STATE, convert.state_fields(outputs, run.step, time_ns, run.event_count)))
+    messages.append((topics.ORBIT, convert.orbit_fields(outputs.com_orbit, time_ns)))
+    messages.append((topics.ORBIT, convert.orbit_fields(outputs.facility_orbit, time_ns)))
+    if run.released and run.step % publish.released_every == 0:
+        for body in run.released:
+            state = body.state_at(time_ns / 1e9)
+            messages.append((topics.RELEASED, convert.released_fields(state, time_ns)))
+            messages.append((topics.ORBIT, convert.orbit_fields(state.orbit, time_ns)))
+    if run.step % publish.markers_every == 0:
+        messages.append((topics.MARKERS, convert.marker_fields(outputs, time_ns)))
+    return messages
