@@ -1,0 +1,128 @@
+"""`tether sim` through every process: content, determinism, agreement with headless, failures."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+
+from tether_ros import topics
+from tether_ros.bags.analysis import read_topic
+from tether_ros.bags.errors import BagError
+from tether_ros.bags.reader import BagReader
+from tether_ros.core.scenario import load_scenario, scenario_to_yaml
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+RUN_TIMEOUT_S = 90.0
+
+
+def short_scenario(directory: Path, name: str = "s6_loss_circular_50", duration_s: float = 40.0) -> Path:
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml").model_copy(update={"duration": duration_s})
+    path = directory / f"{name}.yaml"
+    path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
+    return path
+
+
+def tether(*arguments: str, environment: dict[str, str]) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "tether_ros.cli.main", *arguments],
+        env=environment,
+        capture_output=True,
+        text=True,
+        timeout=RUN_TIMEOUT_S,
+        check=False,
+    )
+
+
+def state_messages(bag: Path) -> list[bytes]:
+    """Raw CDR of every /tether/state message, in file order."""
+    (mcap_file,) = bag.glob("*.mcap")
+    with mcap_file.open("rb") as stream:
+        return [message.data for _, channel, message in make_reader(stream).iter_messages(topics=[topics.STATE.name])]
+
+
+def test_a_run_through_every_process_records_the_whole_scenario(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario_path = short_scenario(tmp_path)
+    result = tether("sim", str(scenario_path), "-o", str(tmp_path / "dds"), environment=ros_environment)
+    assert result.returncode == 0, result.stderr
+    reader = BagReader(tmp_path / "dds")
+    counts = {name: topic.message_count for name, topic in reader.topics.items()}
+    assert counts[topics.STATE.name] == 41
+    assert counts[topics.COMMAND.name] == 40
+    assert counts[topics.CLOCK.name] == 41
+    assert counts[topics.EVENTS.name] == 1
+    assert counts[topics.EVENT_REQUESTS.name] == 1
+    assert reader.scenario_name == "s6_loss_circular_50"
+    events = read_topic(tmp_path / "dds", topics.EVENTS.name)
+    assert events.column("end2_mass_after")[0] == pytest.approx(500.0, rel=1e-12)
+    commands = read_topic(tmp_path / "dds", topics.COMMAND.name)
+    assert set(commands.column("mode")[1:]) == {"constant+axial_reset"}
+
+
+def test_two_lockstep_runs_and_a_headless_run_record_identical_states(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario_path = short_scenario(tmp_path)
+    for name in ("first", "second"):
+        result = tether("sim", str(scenario_path), "-o", str(tmp_path / name), environment=ros_environment)
+        assert result.returncode == 0, result.stderr
+    result = tether(
+        "sim", str(scenario_path), "-o", str(tmp_path / "headless"), "--headless", environment=ros_environment
+    )
+    assert result.returncode == 0, result.stderr
+    first = state_messages(tmp_path / "first")
+    assert len(first) == 41
+    assert state_messages(tmp_path / "second") == first
+    assert state_messages(tmp_path / "headless") == first
+
+
+def recorded_states(bag: Path) -> int:
+    try:
+        return BagReader(bag).topic(topics.STATE.name).message_count
+    except BagError:
+        return 0
+
+
+def test_a_node_that_dies_mid_run_is_named_and_the_bag_still_reads(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario_path = short_scenario(tmp_path, duration_s=3000.0)
+    runner = subprocess.Popen(
+        [sys.executable, "-m", "tether_ros.cli.main", "sim", str(scenario_path), "-o", str(tmp_path / "bag")],
+        env=ros_environment,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + RUN_TIMEOUT_S
+    while recorded_states(tmp_path / "bag") < 10:  # metadata.yaml is rewritten every 2 s while recording
+        assert time.monotonic() < deadline and runner.poll() is None, "the run never got going"
+        time.sleep(0.2)
+    (controller_pid,) = subprocess.run(
+        ["pgrep", "-f", f"controller_node.*{scenario_path}"], capture_output=True, text=True, check=True
+    ).stdout.split()
+    subprocess.run(["kill", f"-{signal.SIGKILL.value}", controller_pid], check=True)
+    _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
+    assert runner.returncode == 1
+    assert "controller_node exited with status -9" in stderr
+    states = read_topic(tmp_path / "bag", topics.STATE.name)
+    assert 1 < len(states) < 3001
+
+
+def test_an_invalid_scenario_is_refused_before_any_process_starts(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    text = (SCENARIOS / "s1_hanging.yaml").read_text(encoding="utf-8").replace("mass: 5000.0", "mass: -5000.0", 1)
+    path = tmp_path / "bad.yaml"
+    path.write_text(text, encoding="utf-8")
+    result = tether("sim", str(path), "-o", str(tmp_path / "bag"), environment=ros_environment)
+    assert result.returncode == 2
+    assert "facility.mass: Input should be greater than 0" in result.stderr
+    assert not (tmp_path / "bag").exists()
