@@ -103,7 +103,8 @@ def test_a_node_that_dies_mid_run_is_named_and_the_bag_still_reads(
     )
     deadline = time.monotonic() + RUN_TIMEOUT_S
     while recorded_states(tmp_path / "bag") < 10:  # metadata.yaml is rewritten every 2 s while recording
-        assert time.monotonic() < deadline and runner.poll() is None, "the run never got going"
+        assert time.monotonic() < deadline, "the run never got going"
+        assert runner.poll() is None, "the run ended before the controller was killed"
         time.sleep(0.2)
     (controller_pid,) = subprocess.run(
         ["pgrep", "-f", f"controller_node.*{scenario_path}"], capture_output=True, text=True, check=True
