@@ -3,6 +3,7 @@
 #   make test    venv + colcon build (if their inputs changed) + ruff + mypy + the whole pytest suite
 #   make build   .venv with pinned versions, then tether_msgs and tether_ros built into install/
 #   make bench   run every benchmarks/bench_*.py
+#   make demo    the cislunar exchange of scenarios/demo.yaml through every node into bags/demo
 #
 # Each step leaves a stamp in .stamps/ that depends on the step's inputs, so a second `make test`
 # rebuilds nothing and goes straight to the checks. tether_ros is installed with --symlink-install:
@@ -35,7 +36,7 @@ LINT_PATHS := $(wildcard tether_ros tests benchmarks) setup.py scripts
 TYPECHECK_STRICT_PATHS := tether_ros/core
 TYPECHECK_PATHS := tether_ros tests setup.py scripts $(wildcard benchmarks/*.py)
 
-.PHONY: venv build lint typecheck test bench clean distclean constraints
+.PHONY: venv build lint typecheck test bench demo clean distclean constraints
 
 # A stamp stands for its product: forget it when the product is gone (e.g. install/ was removed).
 ifeq ($(wildcard $(VENV_PYTHON)),)
@@ -102,6 +103,13 @@ bench: build
 	    echo "== $$script"; python "$$script" || failed="$$failed $$script"; \
 	done; \
 	if [ -n "$$failed" ]; then echo "make bench: FAILED:$$failed" >&2; exit 1; fi
+
+# Overwrites only its own output: bags/demo (the bag) and bags/demo_plots (its figures).
+demo: build
+	@rm -rf bags/demo bags/demo_plots
+	@$(ENV) && ./tether sim scenarios/demo.yaml --output bags/demo
+	@$(ENV) && ./tether bag summary bags/demo
+	@$(ENV) && ./tether bag plot bags/demo bags/demo_plots
 
 # Regenerate the pins from the current venv (after changing requirements.txt and passing make test).
 constraints: $(STAMPS)/venv

@@ -1,4 +1,4 @@
-"""`tether bag info|export|plot|compare|repair`: inspect, export, plot, compare and repair bags.
+"""`tether bag info|summary|export|plot|compare|repair`: inspect, export, plot, compare and repair bags.
 
 None of these needs rclpy. Bad input (a missing directory, something that is not a bag, an
 unknown topic or field) is reported as one line naming the problem, with exit status 2;
@@ -17,6 +17,7 @@ from tether_ros.bags.export import FORMATS, export_bag
 from tether_ros.bags.plots import FIGURES, plot_bag, plot_comparison
 from tether_ros.bags.reader import BagReader
 from tether_ros.bags.repair import repair_bag
+from tether_ros.bags.summary import summarise
 from tether_ros.bags.topics import STATE
 from tether_ros.cli.errors import UsageError
 
@@ -117,6 +118,12 @@ def compare(args: argparse.Namespace) -> int:
     return EXIT_OK if comparison.passed else EXIT_DIFFERENT
 
 
+def summary(args: argparse.Namespace) -> int:
+    """Print a run's events and the orbits of the bodies it released."""
+    print(summarise(args.bag))
+    return EXIT_OK
+
+
 def repair(args: argparse.Namespace) -> int:
     """Rebuild the summary of truncated files and metadata.yaml; originals are kept."""
     result = repair_bag(args.bag)
@@ -176,6 +183,9 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("--atol", type=float, default=0.0, help="absolute tolerance (default: 0)")
     parser.add_argument("--rtol", type=float, default=0.0, help="relative tolerance (default: 0)")
     parser.add_argument("--plot", type=Path, help="also write the differences over time to this PNG file")
+
+    parser = _add(verbs, "summary", summary, "a run's events and the orbits of the bodies it released")
+    parser.add_argument("bag", type=Path, help="bag directory")
 
     parser = _add(verbs, "repair", repair, "make an interrupted recording readable again")
     parser.add_argument("bag", type=Path, help="bag directory")

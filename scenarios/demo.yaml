@@ -1,0 +1,77 @@
+# The cislunar exchange of Sun et al. (2017) in one orbit, through every node:
+# the tether catches two payloads at perigee, with the tether vertical (end 1 up): P1 arriving at end 1 from a
+# lunar transfer orbit, P2 at end 2 launched from Earth with small errors (dv = 0.05 m/s, alpha = 1 mrad).
+# It carries them for one orbit (7,858 s) and throws both at the next perigee, when the tether is vertical
+# again with end 1 down (3.6 s before perigee): P2, now on top, leaves on a lunar transfer orbit; P1, below,
+# goes down towards Earth.
+name: demo
+description: "Cislunar exchange in one orbit: catch two payloads at perigee, throw them at the next"
+duration: 9000.0             # s
+control_step: 5.0            # s
+earth:
+  mu: 3.9877848e14            # m^3/s^2 (Sun et al. Table 1)
+facility:
+  mass: 5000.0                # kg, m_c
+  radius: 0.5                 # m, r_c
+tether:
+  half_length: 10000.0        # m, l
+  material_density: 1330.0    # kg/m^3, rho
+  taper:
+    strength: 7.0e9           # Pa, sigma
+    design_tip_speed: 2492.59582302546  # m/s, 1.08 V with V = 2307.959095393944 m/s (Sun et al. Eq. 10)
+    design_tip_mass: 700.0    # kg, m_P + m_E
+ends:                         # capture equipment only; the payloads (500 kg each) arrive by capture
+  end1: {equipment_mass: 200.0, payload_mass: 0.0, radius: 0.5}
+  end2: {equipment_mass: 200.0, payload_mass: 0.0, radius: 0.5}
+gravity_elements: 3
+initial_state:
+  com_orbit:                  # at perigee of r_p0 = 6,728 km, r_a0 = 10,360 km, tether vertical, end 1 up
+    perigee_radius: 6728000.0
+    apogee_radius: 10360000.0
+    true_anomaly: 0.0
+    psi: 0.0
+    spin_rate: 0.2307959095393944  # rad/s, V / l (Sun et al. Eq. 16)
+actuators:
+  motor_reaction: inertial
+controller:
+  modes: [constant]
+  motor_torque: 0.0         # N m
+  axial_force: 0.0
+events:
+  - id: catch_p1              # P1 from the Moon, caught at the tip of the upper sub-span
+    kind: capture
+    end: 1
+    group: catch
+    trigger: time
+    time: 0.0
+    mass: 500.0
+    velocity: {mode: ideal}
+  - id: catch_p2              # P2 from Earth, caught by the lower tip with Sun et al.'s errors
+    kind: capture
+    end: 2
+    group: catch
+    trigger: time
+    time: 0.0
+    mass: 500.0
+    velocity: {mode: ideal, dv: 0.05, alpha: 0.001}
+  - id: throw_p2              # one orbit later: the first alignment with end 1 down from 7,845 s on
+    kind: release
+    end: 2
+    group: throw
+    trigger: end1_down
+    time: 7845.0
+    fraction: 1.0
+  - id: throw_p1
+    kind: release
+    end: 1
+    group: throw
+    trigger: end1_down
+    time: 7845.0
+    fraction: 1.0
+integrator:
+  method: DOP853
+  rtol: 1.0e-10
+  atol: 1.0e-12
+publish:
+  markers_every: 4
+  released_every: 4
