@@ -15,7 +15,7 @@ from typing import Any
 
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import Executor, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import (
     DurabilityPolicy,
@@ -96,6 +96,15 @@ def help_parser(program: str, description: str, parameters: Sequence[tuple[str, 
     )
 
 
+def make_executor() -> Executor:
+    """rclpy's EventsExecutor where this rclpy has it (Jazzy 7.1 and newer), else the single-threaded one."""
+    try:
+        from rclpy.experimental import EventsExecutor
+    except ImportError:
+        return SingleThreadedExecutor()
+    return EventsExecutor()
+
+
 def run_node(
     program: str,
     description: str,
@@ -124,8 +133,9 @@ def run_node(
     signal.signal(signal.SIGINT, request_stop)
     signal.signal(signal.SIGTERM, request_stop)
     node: Node | None = None
-    # One executor for the whole run: rclpy.spin_once(node) would add and remove the node every call.
-    executor = SingleThreadedExecutor()
+    # One executor for the whole run (rclpy.spin_once(node) would add and remove the node every call);
+    # the events executor dispatches in C++, several times faster than SingleThreadedExecutor.
+    executor = make_executor()
     try:
         node = make_node()
         executor.add_node(node)

@@ -82,6 +82,7 @@ class DynamicsNode(Node):
             raise NodeConfigurationError(f"parameter 'scenario': {error}") from None
         self.exit_code: int | None = None
         self.started = False
+        self.started_wall = 0.0
         self.commands: dict[int, Controls] = {}
         self.latest = Controls()
         self.request_ids: set[str] = set()
@@ -132,6 +133,7 @@ class DynamicsNode(Node):
                 self.get_logger().info("waiting for " + ", ".join(missing))
             return
         self.started = True
+        self.started_wall = time.monotonic()
         self.startup_timer.cancel()
         self.publish_state()
         if self.mode == "paced":
@@ -194,7 +196,11 @@ class DynamicsNode(Node):
             if not publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S)):
                 self.get_logger().warning(f"{name}: not every subscriber acknowledged the last messages")
         status = self.run.status
-        self.get_logger().info(f"run {status.value} at step {self.run.step}, t = {self.run.time_ns / 1e9:.3f} s")
+        wall = time.monotonic() - self.started_wall
+        self.get_logger().info(
+            f"run {status.value} at step {self.run.step}, t = {self.run.time_ns / 1e9:.3f} s; "
+            f"{self.run.step} steps in {wall:.3f} s wall ({self.run.step / wall:.1f} steps/s)"
+        )
         self.exit_code = EXIT_OK if status is RunStatus.COMPLETED else EXIT_FAILED
 
 

@@ -28,7 +28,7 @@ from typing import Any
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # type: ignore[import-untyped]
 from rclpy.exceptions import ParameterUninitializedException
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import Executor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
@@ -40,6 +40,7 @@ from tether_ros.bags.rclpy_qos import from_rclpy, subscription_for_offers
 from tether_ros.bags.stamps import leading_time_ns, starts_with_time
 from tether_ros.bags.types import project_typestore
 from tether_ros.bags.writer import COMPRESSIONS, DEFAULT_CHUNK_SIZE_BYTES, BagWriter, WriterOptions
+from tether_ros.nodes.common import make_executor
 
 NODE_NAME = "recorder"
 CLOCK_TOPIC = "/clock"
@@ -232,7 +233,7 @@ class Recorder(Node):
 
         return on_message
 
-    def drain(self, executor: SingleThreadedExecutor) -> None:
+    def drain(self, executor: Executor) -> None:
         """Take messages already queued, until none arrives for one step (or a time limit)."""
         deadline = time.monotonic() + DRAIN_LIMIT_S
         while time.monotonic() < deadline:
@@ -260,7 +261,7 @@ def main(args: list[str] | None = None) -> int:
     recorder: Recorder | None = None
     try:
         recorder = Recorder()
-        executor = SingleThreadedExecutor()
+        executor = make_executor()
         executor.add_node(recorder)
         while not stop.is_set():
             executor.spin_once(timeout_sec=SPIN_TIMEOUT_S)
