@@ -34,7 +34,10 @@ def ping(count: int) -> None:
     node = Node("bench_ping")
     publisher = node.create_publisher(TetherCommand, "/bench/ping", QOS)
     received: list[int] = []
-    node.create_subscription(TetherCommand, "/bench/pong", lambda message: received.append(message.step), QOS)
+    def on_pong(message: TetherCommand) -> None:
+        received.append(message.step)
+
+    node.create_subscription(TetherCommand, "/bench/pong", on_pong, QOS)
     executor = make_executor()
     executor.add_node(node)
     while publisher.get_subscription_count() < 1 or node.count_publishers("/bench/pong") < 1:
