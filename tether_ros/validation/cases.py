@@ -1,0 +1,43 @@
+"""Every case of the report, in the order of the validation specification, and the runs they need."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from tether_ros.validation import asymmetric, cartmell, sun
+from tether_ros.validation.definition import CaseDefinition
+from tether_ros.validation.runs import RunSpec
+
+ORDER = ("S1", "S2", "S3", "S4", "S5", "S6", "S6c", "S7", "S8", "S9", "S10", "S11")
+_BY_ID = {case.case_id: case for case in (*cartmell.CASES, *asymmetric.CASES, *sun.CASES)}
+ALL_CASES: tuple[CaseDefinition, ...] = tuple(_BY_ID[case_id] for case_id in ORDER)
+
+
+class UnknownCaseError(KeyError):
+    """A case id that the report does not have."""
+
+
+class ConflictingRunError(ValueError):
+    """Two cases define the run of one key with different scenarios."""
+
+
+def select(case_ids: Sequence[str] | None) -> tuple[CaseDefinition, ...]:
+    """The named cases in report order (all of them for None)."""
+    if case_ids is None:
+        return ALL_CASES
+    unknown = sorted(set(case_ids) - set(_BY_ID))
+    if unknown:
+        raise UnknownCaseError(f"unknown case(s) {', '.join(unknown)}; known: {', '.join(ORDER)}")
+    return tuple(case for case in ALL_CASES if case.case_id in case_ids)
+
+
+def run_specs(cases: Sequence[CaseDefinition], scenario_dir: Path) -> tuple[RunSpec, ...]:
+    """The runs of ``cases``, each once (cases share runs by key: S7 is the reference of S8 and S9)."""
+    specs: dict[str, RunSpec] = {}
+    for case in cases:
+        for spec in case.run_specs(scenario_dir):
+            known = specs.setdefault(spec.key, spec)
+            if known.scenario != spec.scenario:
+                raise ConflictingRunError(f"{case.case_id} defines run {spec.key!r} differently from an earlier case")
+    return tuple(specs.values())
