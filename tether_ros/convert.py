@@ -73,21 +73,10 @@ def state_fields(outputs: TetherOutputs, step: int, time_ns: int, event_count: i
 
 
 def orbit_fields(elements: OrbitElements, time_ns: int) -> Fields:
-    """``tether_msgs/msg/OrbitElements``."""
-    return {
-        "header": header_fields(time_ns),
-        "body": elements.body,
-        "semi_major_axis": elements.semi_major_axis,
-        "eccentricity": elements.eccentricity,
-        "argument_of_perigee": elements.argument_of_perigee,
-        "true_anomaly": elements.true_anomaly,
-        "perigee_radius": elements.perigee_radius,
-        "apogee_radius": elements.apogee_radius,
-        "period": elements.period,
-        "specific_energy": elements.specific_energy,
-        "c3": elements.c3,
-        "escape": bool(elements.escape),
-    }
+    """``tether_msgs/msg/OrbitElements`` (the core's elements carry exactly the message's fields)."""
+    fields: Fields = {"header": header_fields(time_ns)}
+    fields.update({item.name: getattr(elements, item.name) for item in dataclasses.fields(elements)})
+    return fields
 
 
 def command_fields(command: Command, step: int, time_ns: int) -> Fields:
