@@ -4,6 +4,7 @@
 #   make build   .venv with pinned versions, then tether_msgs and tether_ros built into install/
 #   make bench   run every benchmarks/bench_*.py
 #   make demo    the cislunar exchange of scenarios/demo.yaml through every node into bags/demo
+#   make report  run every validation case and write docs/validation/report.md with its figures
 #
 # Each step leaves a stamp in .stamps/ that depends on the step's inputs, so a second `make test`
 # rebuilds nothing and goes straight to the checks. tether_ros is installed with --symlink-install:
@@ -36,7 +37,7 @@ LINT_PATHS := $(wildcard tether_ros tests benchmarks) setup.py scripts
 TYPECHECK_STRICT_PATHS := tether_ros/core
 TYPECHECK_PATHS := tether_ros tests setup.py scripts $(wildcard benchmarks/*.py)
 
-.PHONY: venv build lint typecheck test bench demo clean distclean constraints
+.PHONY: venv build lint typecheck test bench demo report clean distclean constraints
 
 # A stamp stands for its product: forget it when the product is gone (e.g. install/ was removed).
 ifeq ($(wildcard $(VENV_PYTHON)),)
@@ -110,6 +111,11 @@ demo: build
 	@$(ENV) && ./tether sim scenarios/demo.yaml --output bags/demo
 	@$(ENV) && ./tether bag summary bags/demo
 	@$(ENV) && ./tether bag plot bags/demo bags/demo_plots
+
+# Every case of shared/validation.md, headless on 2 processes (a few minutes); bags go to a temporary
+# directory. Replaces only the files of its previous generation in docs/validation/.
+report: build
+	@$(ENV) && python -m tether_ros.validation
 
 # Regenerate the pins from the current venv (after changing requirements.txt and passing make test).
 constraints: $(STAMPS)/venv
