@@ -105,9 +105,12 @@ STEADY_ACCELERATION = Relative(0.05)
 S7_SPIN = Published(0.2307959, "ω0 = 0.2307959 rad/s", "000 Table 1", Absolute(5e-8))
 S7_AXIS = Published(8_544_000.0, "a = (r_p0 + r_a0) / 2 = 8,544,000 m", "000 Table 1", FORMULA)
 S7_UNCHANGED = "unchanged by an ideal capture (000 Eqs. 6, 12)"
-S7_DISSIPATION = Relative(1e-4)
-"""An ideal capture dissipates only the spin-up of the payloads' own inertia (1e-4: the energy is a few J,
-the difference of kinetic energies of 1e11 J)."""
+S7_DISSIPATION_RELATIVE = 1e-4
+"""An ideal capture dissipates only the spin-up of the payloads' own inertia: a few J, the difference of
+kinetic energies of 1e11 J, so agreement to this fraction of it ..."""
+DISSIPATION_ROUNDING = 1e-13
+"""... or to this fraction of the kinetic energy (rounding), whichever is larger (point-mass payloads
+dissipate nothing)."""
 
 S8_READING_DV = 0.8
 """m/s, where the curves of 000 Figs. 6, 7 and 10(a) end and are read."""

@@ -21,7 +21,7 @@ from tether_ros.core.reports import SunFormulas, sun_formulas
 from tether_ros.core.sun2017 import SUN_TABLE_1
 from tether_ros.validation import figures
 from tether_ros.validation import published as pub
-from tether_ros.validation.checks import CaseResult, Check, FigureFile
+from tether_ros.validation.checks import Absolute, CaseResult, Check, FigureFile
 from tether_ros.validation.data import FloatArray, RunData, RunSet, initial_events
 from tether_ros.validation.definition import CaseDefinition
 from tether_ros.validation.runs import RunSpec, scenario_spec, with_capture_errors
@@ -170,9 +170,12 @@ def evaluate_ideal(runs: RunSet, out: Path) -> CaseResult:
         )
         for name in before
     ]
+    spin_up = payload_spin_up_energy(run)
+    rounding = pub.DISSIPATION_ROUNDING * float(run.series("kinetic_energy")[0])
+    bound = max(pub.S7_DISSIPATION_RELATIVE * (spin_up or 0.0), rounding)
     checks.append(Check("energy dissipated (J)", "none but the spin-up of the payloads' own inertia, "
-                        "½ ΔI ω0 ω_H: zero relative velocity (000 §4.1)", payload_spin_up_energy(run), dissipated,
-                        pub.S7_DISSIPATION, value_format=".4f"))  # fmt: skip
+                        "½ ΔI ω0 ω_H: zero relative velocity (000 §4.1)", spin_up, dissipated, Absolute(bound),
+                        value_format=".4f"))  # fmt: skip
     return CaseResult(
         "S7", "Ideal capture (000)",
         "Sun et al. Table 1 (l = 10 km, tapered tether for 1.08 V), both 500 kg payloads captured at perigee "
