@@ -92,10 +92,11 @@ def case_section(result: CaseResult) -> list[str]:
 
 
 def runs_table(records: Sequence[RunRecord]) -> list[str]:
-    lines = [_row(["run", "status", "control steps", "simulated (s)", "wall (s)"]), _row(["---"] * 5)]
+    """One row per run (no wall times: they vary from build to build, and the file is committed)."""
+    lines = [_row(["run", "scenario", "status", "control steps", "simulated (s)"]), _row(["---"] * 5)]
     for record in records:
-        lines.append(_row([record.key, record.status.value, f"{record.steps:,}", f"{record.simulated_s:,.0f}",
-                           f"{record.wall_s:.1f}"]))  # fmt: skip
+        lines.append(_row([record.key, record.scenario.name, record.status.value, f"{record.steps:,}",
+                           f"{record.simulated_s:,.0f}"]))  # fmt: skip
     return lines
 
 
