@@ -96,6 +96,16 @@ def help_parser(program: str, description: str, parameters: Sequence[tuple[str, 
     )
 
 
+def parse_help(
+    program: str, description: str, parameters: Sequence[tuple[str, str]], argv: Sequence[str] | None = None
+) -> list[str]:
+    """Answer ``--help`` (and refuse unknown options) before rclpy starts; return the ``--ros-args`` part."""
+    arguments = list(sys.argv[1:] if argv is None else argv)
+    ros_arguments = arguments[arguments.index("--ros-args") :] if "--ros-args" in arguments else []
+    help_parser(program, description, parameters).parse_args(arguments[: len(arguments) - len(ros_arguments)])
+    return ros_arguments
+
+
 def make_executor() -> Executor:
     """rclpy's EventsExecutor where this rclpy has it (Jazzy 7.1 and newer), else the single-threaded one."""
     try:
@@ -117,11 +127,7 @@ def run_node(
     A node finishes by setting ``node.exit_code`` (an int); SIGINT and SIGTERM end the spin with status 0
     after ``node.on_shutdown()`` (if defined) has run.
     """
-    arguments = list(sys.argv[1:] if argv is None else argv)
-    ros_arguments = arguments[arguments.index("--ros-args") :] if "--ros-args" in arguments else []
-    own_arguments = arguments[: len(arguments) - len(ros_arguments)]
-    help_parser(program, description, parameters).parse_args(own_arguments)
-
+    ros_arguments = parse_help(program, description, parameters, argv)
     rclpy.init(args=[program, *ros_arguments], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     stop_requested = False
 

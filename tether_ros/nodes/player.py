@@ -34,6 +34,7 @@ from rclpy.utilities import try_shutdown
 from tether_ros.bags.errors import BagError
 from tether_ros.bags.rclpy_qos import publisher_for_recorded
 from tether_ros.bags.reader import BagReader
+from tether_ros.nodes.common import parse_help
 from tether_ros.nodes.recorder import message_class
 
 NODE_NAME = "player"
@@ -232,9 +233,24 @@ def run(args: list[str] | None = None, parameter_overrides: Sequence[Parameter] 
     return 0
 
 
+HELP_PARAMETERS = (
+    ("bag", "bag directory to play"),
+    ("rate", "playback rate factor (0: as fast as possible)"),
+    ("start_offset_s", "start this far after the bag's start"),
+    ("end_offset_s", "stop this far after the bag's start (0: at the end)"),
+    ("topics", "topics to play (default: all)"),
+    ("loop", "play again from the start when the end is reached"),
+    ("publish_clock", "publish /clock from log times if the bag has none"),
+    ("wait_for_topics", "before playing, wait until each has a subscriber"),
+    ("wait_timeout_s", "longest wait for subscribers"),
+    ("queue_depth", "publisher depth (keep last)"),
+)
+
+
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run tether_ros player``."""
-    return run(args)
+    ros_arguments = parse_help("player", __doc__ or "", HELP_PARAMETERS, args)
+    return run(["player", *ros_arguments])
 
 
 if __name__ == "__main__":

@@ -40,7 +40,7 @@ from tether_ros.bags.rclpy_qos import from_rclpy, subscription_for_offers
 from tether_ros.bags.stamps import leading_time_ns, starts_with_time
 from tether_ros.bags.types import project_typestore
 from tether_ros.bags.writer import COMPRESSIONS, DEFAULT_CHUNK_SIZE_BYTES, BagWriter, WriterOptions
-from tether_ros.nodes.common import make_executor
+from tether_ros.nodes.common import make_executor, parse_help
 
 NODE_NAME = "recorder"
 CLOCK_TOPIC = "/clock"
@@ -247,9 +247,22 @@ class Recorder(Node):
         self.get_logger().info(f"closed {self.settings.output}: {metadata.message_count} messages")
 
 
+HELP_PARAMETERS = (
+    ("output", "bag directory to create (default: bags/recording_<date-time>); never overwritten"),
+    ("topics", "topics to record (default: every topic)"),
+    ("exclude", "topics never recorded (default: /rosout, /parameter_events)"),
+    ("compression", "chunk compression: none or zstd"),
+    ("max_file_size_bytes", "split the bag into files of about this size (0: one file)"),
+    ("max_file_duration_s", "split the bag into files of this simulated duration (0: one file)"),
+    ("scenario_name", "name of the scenario, stored in the bag's custom_data"),
+    ("scenario_file", "scenario YAML whose text is stored in the bag's custom_data"),
+)
+
+
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run tether_ros recorder``."""
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    ros_arguments = parse_help("recorder", __doc__ or "", HELP_PARAMETERS, args)
+    rclpy.init(args=["recorder", *ros_arguments], signal_handler_options=SignalHandlerOptions.NO)
     stop = threading.Event()
 
     def request_stop(signum: int, frame: FrameType | None) -> None:
