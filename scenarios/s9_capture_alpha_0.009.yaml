@@ -15,9 +15,9 @@ tether:
     strength: 7.0e9           # Pa, sigma
     design_tip_speed: 2492.59582302546  # m/s, 1.08 V with V = 2307.959095393944 m/s (Sun et al. Eq. 10)
     design_tip_mass: 700.0    # kg, m_P + m_E
-ends:                         # capture equipment only; the payloads (500 kg each) arrive by capture
-  end1: {equipment_mass: 200.0, payload_mass: 0.0, radius: 0.5}
-  end2: {equipment_mass: 200.0, payload_mass: 0.0, radius: 0.5}
+ends:                         # capture equipment only (point masses, as Sun et al.); the payloads arrive by capture
+  end1: {equipment_mass: 200.0, payload_mass: 0.0, radius: 0.0}
+  end2: {equipment_mass: 200.0, payload_mass: 0.0, radius: 0.0}
 gravity_elements: 3
 initial_state:
   com_orbit:                  # at perigee of r_p0 = 6,728 km, r_a0 = 10,360 km, tether vertical, end 1 up

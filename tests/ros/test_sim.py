@@ -15,7 +15,7 @@ from tether_ros import topics
 from tether_ros.bags.analysis import read_topic
 from tether_ros.bags.errors import BagError
 from tether_ros.bags.reader import BagReader
-from tether_ros.core.scenario import load_scenario, scenario_to_yaml
+from tether_ros.core.scenario import Time, load_scenario, scenario_to_yaml
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 RUN_TIMEOUT_S = 90.0
@@ -127,3 +127,23 @@ def test_an_invalid_scenario_is_refused_before_any_process_starts(
     assert result.returncode == 2
     assert "facility.mass: Input should be greater than 0" in result.stderr
     assert not (tmp_path / "bag").exists()
+
+
+def test_a_paced_run_follows_the_wall_clock_times_the_rate(tmp_path: Path, ros_environment: dict[str, str]) -> None:
+    rate = 50.0
+    scenario = load_scenario(SCENARIOS / "s3_motorised_circular.yaml").model_copy(
+        update={"duration": 100.0, "time": Time(mode="paced", rate=rate)}
+    )
+    path = tmp_path / "paced.yaml"
+    path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
+    started = time.monotonic()
+    result = tether("sim", str(path), "-o", str(tmp_path / "bag"), environment=ros_environment)
+    elapsed = time.monotonic() - started
+    assert result.returncode == 0, result.stderr
+    states = read_topic(tmp_path / "bag", topics.STATE.name)
+    assert list(states.column("step")) == list(range(21))
+    # 20 steps of 5 s at 50x cannot take less than 2 s of wall time, however fast the machine.
+    assert elapsed >= scenario.duration / rate
+    commands = read_topic(tmp_path / "bag", topics.COMMAND.name)
+    assert len(commands) >= 1
+    assert set(states.column("motor_torque")[1:]) <= {0.0, 25.0e6}

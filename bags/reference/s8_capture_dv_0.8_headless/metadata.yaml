@@ -218,11 +218,11 @@ rosbag2_bagfile_information:
         end1:
           equipment_mass: 200.0
           payload_mass: 0.0
-          radius: 0.5
+          radius: 0.0
         end2:
           equipment_mass: 200.0
           payload_mass: 0.0
-          radius: 0.5
+          radius: 0.0
       outrigger: null
       gravity_elements: 3
       axial_drive: false
