@@ -147,3 +147,48 @@ def test_a_paced_run_follows_the_wall_clock_times_the_rate(tmp_path: Path, ros_e
     commands = read_topic(tmp_path / "bag", topics.COMMAND.name)
     assert len(commands) >= 1
     assert set(states.column("motor_torque")[1:]) <= {0.0, 25.0e6}
+
+
+def test_an_ad_hoc_request_is_forwarded_and_applied_during_a_paced_run(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    import rclpy
+    from tether_msgs.msg import PayloadEventRequest
+
+    from tether_ros import convert
+    from tether_ros.core.scenario import Event
+    from tether_ros.nodes.common import rclpy_qos
+
+    scenario = load_scenario(SCENARIOS / "s1_hanging.yaml").model_copy(
+        update={"duration": 800.0, "time": Time(mode="paced", rate=100.0)}
+    )
+    path = tmp_path / "paced.yaml"
+    path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
+    runner = subprocess.Popen(
+        [sys.executable, "-m", "tether_ros.cli.main", "sim", str(path), "-o", str(tmp_path / "bag")],
+        env=ros_environment,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    rclpy.init()
+    try:
+        node = rclpy.create_node("ad_hoc_requester")
+        publisher = node.create_publisher(
+            PayloadEventRequest, "/capture_event_node/request", rclpy_qos(topics.COMMAND.qos)
+        )
+        deadline = time.monotonic() + RUN_TIMEOUT_S
+        while publisher.get_subscription_count() < 1 or recorded_states(tmp_path / "bag") < 5:
+            assert time.monotonic() < deadline, "the run never got going"
+            rclpy.spin_once(node, timeout_sec=0.1)
+        release = Event(id="ad_hoc_release", kind="release", end=1, fraction=1.0)
+        publisher.publish(convert.fill_rclpy(PayloadEventRequest(), convert.event_request_fields(release, 0)))
+        _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
+    finally:
+        rclpy.shutdown()
+    assert runner.returncode == 0, stderr
+    events = read_topic(tmp_path / "bag", topics.EVENTS.name)
+    assert list(events.column("id")) == ["ad_hoc_release"]
+    states = read_topic(tmp_path / "bag", topics.STATE.name)
+    assert states.column("end1_mass")[-1] == 0.0
+    assert states.column("event_count")[-1] == 1
