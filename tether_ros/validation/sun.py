@@ -182,9 +182,8 @@ def evaluate_ideal(runs: RunSet, out: Path) -> CaseResult:
         f"with the tether vertical, zero relative velocity; then {run.scenario.duration:,.0f} s.",
         tuple(checks), (),
         notes=("The motion after the ideal capture is the reference (Δv = 0) of the S8 and S9 figures. The "
-               "spin rate after capture is lower by 6e-10 relative, and 3 J are dissipated: the scenario's end "
-               "bodies have a radius of 0.5 m, so each captured payload adds its own spin inertia (000 treats them "
-               "as points).",),
+               "end bodies are point masses, as in 000; with a finite radius each captured payload would add its "
+               "own spin inertia, lower the spin slightly and dissipate the energy of that spin-up.",),
     )  # fmt: skip
 
 
