@@ -14,6 +14,7 @@ from mcap.reader import make_reader
 from tether_ros import topics
 from tether_ros.bags.analysis import read_topic
 from tether_ros.bags.errors import BagError
+from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.bags.reader import BagReader
 from tether_ros.core.scenario import Time, load_scenario, scenario_to_yaml
 
@@ -157,7 +158,6 @@ def test_an_ad_hoc_request_is_forwarded_and_applied_during_a_paced_run(
 
     from tether_ros import convert
     from tether_ros.core.scenario import Event
-    from tether_ros.nodes.common import rclpy_qos
 
     scenario = load_scenario(SCENARIOS / "s1_hanging.yaml").model_copy(
         update={"duration": 800.0, "time": Time(mode="paced", rate=100.0)}
@@ -175,7 +175,7 @@ def test_an_ad_hoc_request_is_forwarded_and_applied_during_a_paced_run(
     try:
         node = rclpy.create_node("ad_hoc_requester")
         publisher = node.create_publisher(
-            PayloadEventRequest, "/capture_event_node/request", rclpy_qos(topics.COMMAND.qos)
+            PayloadEventRequest, "/capture_event_node/request", to_rclpy(topics.COMMAND.qos)
         )
         deadline = time.monotonic() + RUN_TIMEOUT_S
         while publisher.get_subscription_count() < 1 or recorded_states(tmp_path / "bag") < 5:

@@ -39,6 +39,21 @@ def from_rclpy(profile: QoSProfile) -> QosProfile:
     )
 
 
+def to_rclpy(profile: QosProfile) -> QoSProfile:
+    """The rclpy form of a bag profile (the project's topic table is written in that form)."""
+    return _qos_profile(
+        history=_policy(HistoryPolicy, profile.history, HistoryPolicy.KEEP_LAST),
+        depth=profile.depth,
+        reliability=_policy(ReliabilityPolicy, profile.reliability, ReliabilityPolicy.RELIABLE),
+        durability=_policy(DurabilityPolicy, profile.durability, DurabilityPolicy.VOLATILE),
+        deadline=_duration(profile.deadline),
+        lifespan=_duration(profile.lifespan),
+        liveliness=_policy(LivelinessPolicy, profile.liveliness, LivelinessPolicy.AUTOMATIC),
+        liveliness_lease_duration=_duration(profile.liveliness_lease_duration),
+        avoid_ros_namespace_conventions=profile.avoid_ros_namespace_conventions,
+    )
+
+
 def subscription_for_offers(offers: Sequence[QosProfile], depth: int) -> QoSProfile:
     """What the recorder requests, as rosbag2 does: reliable only if every publisher is
     reliable, transient local only if every publisher is (then latched samples published
@@ -83,7 +98,7 @@ def publisher_for_recorded(offers: Sequence[QosProfile], depth: int) -> QoSProfi
     )
 
 
-PolicyT = TypeVar("PolicyT", ReliabilityPolicy, DurabilityPolicy, LivelinessPolicy)
+PolicyT = TypeVar("PolicyT", HistoryPolicy, ReliabilityPolicy, DurabilityPolicy, LivelinessPolicy)
 
 
 def _policy(enum: type[PolicyT], name: str, fallback: PolicyT) -> PolicyT:

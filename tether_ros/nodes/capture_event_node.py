@@ -18,8 +18,9 @@ from rclpy.parameter import Parameter
 from tether_msgs.msg import PayloadEventReport, PayloadEventRequest
 
 from tether_ros import convert, topics
+from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.core.scenario import ScenarioError
-from tether_ros.nodes.common import declare, rclpy_qos, run_node
+from tether_ros.nodes.common import declare, run_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
 
 NODE_NAME = "capture_event_node"
@@ -36,10 +37,10 @@ class CaptureEventNode(Node):
         scenario = load_scenario_parameter(self)
         publish_schedule = declare(self, "publish_schedule", True, "publish the scenario's events at start")
         self.publisher = self.create_publisher(
-            PayloadEventRequest, topics.EVENT_REQUESTS.name, rclpy_qos(topics.EVENT_REQUESTS.qos)
+            PayloadEventRequest, topics.EVENT_REQUESTS.name, to_rclpy(topics.EVENT_REQUESTS.qos)
         )
-        self.create_subscription(PayloadEventRequest, "~/request", self.on_ad_hoc, rclpy_qos(topics.COMMAND.qos))
-        self.create_subscription(PayloadEventReport, topics.EVENTS.name, self.on_report, rclpy_qos(topics.EVENTS.qos))
+        self.create_subscription(PayloadEventRequest, "~/request", self.on_ad_hoc, to_rclpy(topics.COMMAND.qos))
+        self.create_subscription(PayloadEventReport, topics.EVENTS.name, self.on_report, to_rclpy(topics.EVENTS.qos))
         if publish_schedule:
             for event in scenario.events:
                 fields = convert.event_request_fields(event, 0)

@@ -17,37 +17,15 @@ import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.executors import Executor, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import (
-    DurabilityPolicy,
-    HistoryPolicy,
-    QoSProfile,
-    ReliabilityPolicy,
-)
 
-from tether_ros.bags.qos import QosProfile
 from tether_ros.core.scenario import Scenario, ScenarioError, load_scenario
 
 EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_USAGE = 2
 
-_HISTORY = {"keep_last": HistoryPolicy.KEEP_LAST, "keep_all": HistoryPolicy.KEEP_ALL}
-_RELIABILITY = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
-_DURABILITY = {"volatile": DurabilityPolicy.VOLATILE, "transient_local": DurabilityPolicy.TRANSIENT_LOCAL}
-
-
 class NodeConfigurationError(ValueError):
     """A node parameter that cannot be used; the message names the parameter."""
-
-
-def rclpy_qos(profile: QosProfile) -> QoSProfile:
-    """The rclpy profile for one of the project's topic profiles."""
-    return QoSProfile(
-        history=_HISTORY[profile.history],
-        depth=profile.depth,
-        reliability=_RELIABILITY[profile.reliability],
-        durability=_DURABILITY[profile.durability],
-    )
 
 
 def declare(

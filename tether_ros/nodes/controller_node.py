@@ -19,13 +19,14 @@ from rclpy.parameter import Parameter
 from tether_msgs.msg import PayloadEventReport, TetherCommand, TetherState
 
 from tether_ros import convert, topics
+from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.core.build import build_run
 from tether_ros.core.control import Controller
 from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.model import Configuration, EndBody
 from tether_ros.core.run import control_inputs
 from tether_ros.core.state import MotionState
-from tether_ros.nodes.common import NodeConfigurationError, declare, rclpy_qos, run_node
+from tether_ros.nodes.common import NodeConfigurationError, declare, run_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
 
 NODE_NAME = "controller_node"
@@ -75,9 +76,9 @@ class ControllerNode(Node):
         self.controller = Controller(setup.controller)
         self.reports_seen = 0
         self.held: TetherState | None = None
-        self.publisher = self.create_publisher(TetherCommand, topics.COMMAND.name, rclpy_qos(topics.COMMAND.qos))
-        self.create_subscription(TetherState, topics.STATE.name, self.on_state, rclpy_qos(topics.STATE.qos))
-        self.create_subscription(PayloadEventReport, topics.EVENTS.name, self.on_event, rclpy_qos(topics.EVENTS.qos))
+        self.publisher = self.create_publisher(TetherCommand, topics.COMMAND.name, to_rclpy(topics.COMMAND.qos))
+        self.create_subscription(TetherState, topics.STATE.name, self.on_state, to_rclpy(topics.STATE.qos))
+        self.create_subscription(PayloadEventReport, topics.EVENTS.name, self.on_event, to_rclpy(topics.EVENTS.qos))
         # A wall-clock timer: simulation time stands still while the dynamics waits for this command.
         self.create_timer(RETRY_PERIOD_S, self.retry_held, clock=Clock(clock_type=ClockType.STEADY_TIME))
 

@@ -29,12 +29,13 @@ from tether_msgs.msg import (
 from visualization_msgs.msg import MarkerArray
 
 from tether_ros import convert, topics
+from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.core.build import build_run
 from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.run import Run, RunStatus, StepReport
 from tether_ros.core.scenario import ScenarioError
 from tether_ros.core.state import Controls
-from tether_ros.nodes.common import EXIT_FAILED, EXIT_OK, NodeConfigurationError, declare, rclpy_qos, run_node
+from tether_ros.nodes.common import EXIT_FAILED, EXIT_OK, NodeConfigurationError, declare, run_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
 from tether_ros.runner import outbox
 
@@ -96,13 +97,13 @@ class DynamicsNode(Node):
             topics.RELEASED.name: ReleasedBody,
         }
         self.publishers_by_topic = {
-            topic.name: self.create_publisher(self.message_types[topic.name], topic.name, rclpy_qos(topic.qos))
+            topic.name: self.create_publisher(self.message_types[topic.name], topic.name, to_rclpy(topic.qos))
             for topic in topics.ALL_TOPICS
             if topic.name in self.message_types
         }
-        self.create_subscription(TetherCommand, topics.COMMAND.name, self.on_command, rclpy_qos(topics.COMMAND.qos))
+        self.create_subscription(TetherCommand, topics.COMMAND.name, self.on_command, to_rclpy(topics.COMMAND.qos))
         self.create_subscription(
-            PayloadEventRequest, topics.EVENT_REQUESTS.name, self.on_request, rclpy_qos(topics.EVENT_REQUESTS.qos)
+            PayloadEventRequest, topics.EVENT_REQUESTS.name, self.on_request, to_rclpy(topics.EVENT_REQUESTS.qos)
         )
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.startup_timer = self.create_timer(STARTUP_POLL_S, self.try_start, clock=wall)

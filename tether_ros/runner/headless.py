@@ -14,6 +14,7 @@ from typing import Any
 
 from tether_ros import convert, topics
 from tether_ros.bags.errors import BagExistsError
+from tether_ros.bags.metadata import SCENARIO_KEY, SCENARIO_NAME_KEY
 from tether_ros.bags.types import serialize
 from tether_ros.bags.writer import BagWriter, WriterOptions
 from tether_ros.convert import EVENT_KINDS
@@ -25,8 +26,6 @@ from tether_ros.core.state import Controls
 from tether_ros.runner import outbox
 from tether_ros.runner.progress import Progress
 
-SCENARIO_KEY = "tether_ros.scenario"
-SCENARIO_NAME_KEY = "tether_ros.scenario_name"
 RUN_MODE_KEY = "tether_ros.mode"
 RUN_STATUS_KEY = "tether_ros.status"
 
