@@ -52,9 +52,12 @@ def sim(args: argparse.Namespace) -> int:
     try:
         if args.headless:
             return _report(run_headless(scenario, args.output, progress))
-        from tether_ros.runner.processes import run_processes
+        from tether_ros.runner.processes import ExecutableNotFoundError, run_processes
 
-        return run_processes(args.scenario, scenario, args.output, progress)
+        try:
+            return run_processes(args.scenario, scenario, args.output, progress)
+        except ExecutableNotFoundError as error:
+            raise UsageError(f"{error} (or run with --headless, which needs no ROS)") from None
     except (ModelParameterError, StateValueError) as error:
         raise UsageError(f"invalid scenario {args.scenario}: {error}") from None
     except BagError as error:

@@ -15,6 +15,7 @@ from typing import Any
 
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.exceptions import ParameterException
 from rclpy.executors import Executor, SingleThreadedExecutor
 from rclpy.node import Node
 
@@ -130,7 +131,8 @@ def run_node(
             on_shutdown()
         code = getattr(node, "exit_code", None)
         return EXIT_OK if code is None else int(code)
-    except NodeConfigurationError as error:
+    except (NodeConfigurationError, ParameterException) as error:
+        # ParameterException: a value out of its declared range or of the wrong type, e.g. from a params file.
         print(f"{program}: error: {error}", file=sys.stderr)
         return EXIT_USAGE
     finally:
