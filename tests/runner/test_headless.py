@@ -12,7 +12,7 @@ from tether_ros.bags.analysis import read_topic
 from tether_ros.bags.errors import BagExistsError
 from tether_ros.bags.reader import BagReader
 from tether_ros.core.run import RunStatus
-from tether_ros.core.scenario import Scenario, load_scenario
+from tether_ros.core.scenario import Controller, Scenario, SpinRateGains, load_scenario
 from tether_ros.runner.headless import run_headless
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
@@ -70,3 +70,24 @@ def test_the_axial_reset_returns_the_facility_to_the_centre_of_mass_within_the_l
     reset_time_s = state.time_s[outside[-1] + 1]
     assert reset_time_s < 600.0
     assert np.max(np.abs(offset[state.time_s >= reset_time_s])) <= RESET_TOLERANCE_M
+
+
+def test_the_spin_rate_mode_reaches_its_target_within_the_torque_and_power_limits(tmp_path: Path) -> None:
+    """S3's tether, spun up closed loop to 0.01 rad/s inertial with tau_max = 25 MNm and P_max = 100 kW."""
+    base = load_scenario(SCENARIOS / "s3_motorised_circular.yaml")
+    target = 0.01
+    scenario = base.model_copy(
+        update={
+            "duration": 12_000.0,
+            "control_step": 10.0,
+            "actuators": base.actuators.model_copy(update={"tau_max": 25.0e6, "power_max": 1.0e5}),
+            "controller": Controller(modes=["spin_rate"], spin_rate=SpinRateGains(target_spin_rate=target)),
+        }
+    )
+    run_headless(scenario, tmp_path / "bag")
+    state = read_topic(tmp_path / "bag", topics.STATE.name)
+    torque, psi_dot = state.column("motor_torque"), state.column("psi_dot")
+    assert np.max(np.abs(torque)) <= 25.0e6
+    # lvlh reaction: the motor's power is tau * psi_dot, with psi_dot at the start of the step.
+    assert np.max(np.abs(torque[1:] * psi_dot[:-1])) <= 1.0e5 * (1.0 + 1e-12)
+    assert state.column("spin_rate")[-1] == pytest.approx(target, rel=0.01)
