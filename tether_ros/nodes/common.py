@@ -25,6 +25,7 @@ EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_USAGE = 2
 
+
 class NodeConfigurationError(ValueError):
     """A node parameter that cannot be used; the message names the parameter."""
 
