@@ -6,6 +6,7 @@ Imports rclpy: used by the recorder and player nodes only, never by the analysis
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any, TypeVar
 
 from rclpy.duration import Duration
@@ -85,17 +86,7 @@ def publisher_for_recorded(offers: Sequence[QosProfile], depth: int) -> QoSProfi
     if not offers or len({_compatibility_key(o) for o in offers}) != 1:
         return _qos_profile(history=HistoryPolicy.KEEP_LAST, depth=depth)
     recorded = offers[0]
-    return _qos_profile(
-        history=HistoryPolicy.KEEP_LAST,
-        depth=max(depth, recorded.depth),
-        reliability=_policy(ReliabilityPolicy, recorded.reliability, ReliabilityPolicy.RELIABLE),
-        durability=_policy(DurabilityPolicy, recorded.durability, DurabilityPolicy.VOLATILE),
-        deadline=_duration(recorded.deadline),
-        lifespan=_duration(recorded.lifespan),
-        liveliness=_policy(LivelinessPolicy, recorded.liveliness, LivelinessPolicy.AUTOMATIC),
-        liveliness_lease_duration=_duration(recorded.liveliness_lease_duration),
-        avoid_ros_namespace_conventions=recorded.avoid_ros_namespace_conventions,
-    )
+    return to_rclpy(replace(recorded, history="keep_last", depth=max(depth, recorded.depth)))
 
 
 PolicyT = TypeVar("PolicyT", HistoryPolicy, ReliabilityPolicy, DurabilityPolicy, LivelinessPolicy)
