@@ -1,0 +1,90 @@
+"""The run loop: steps on exact boundaries, events at their exact instants, refusals recorded, end stops."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from tether_ros.core.build import build_run
+from tether_ros.core.run import Run, RunFinishedError, RunStatus
+from tether_ros.core.scenario import Event, Scenario, Velocity, load_scenario
+from tether_ros.core.state import Controls
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+EVENT_TIME_TOLERANCE_S = 1e-3
+"""Issue 4: an event's time is exact to better than 1 ms."""
+
+
+def scenario(name: str, **changes: object) -> Scenario:
+    return load_scenario(SCENARIOS / f"{name}.yaml").model_copy(update=changes)
+
+
+def test_steps_end_on_exact_multiples_of_the_control_step_and_the_last_at_the_duration() -> None:
+    run = Run(build_run(scenario("s1_hanging", duration=12.5, control_step=5.0, events=[])))
+    ends = []
+    while run.status is RunStatus.RUNNING:
+        ends.append(run.advance(Controls()).time_ns)
+    assert ends == [5_000_000_000, 10_000_000_000, 12_500_000_000]
+    assert run.state.time == pytest.approx(12.5, abs=1e-12)
+    with pytest.raises(RunFinishedError):
+        run.advance(Controls())
+
+
+def test_an_event_inside_a_step_is_applied_at_its_own_time() -> None:
+    loss = Event(id="drop", kind="loss", end=2, time=7.25, fraction=0.5)
+    run = Run(build_run(scenario("s1_hanging", duration=20.0, control_step=5.0, events=[loss])))
+    reports = [run.advance(Controls()) for _ in range(2)]
+    assert reports[0].events == ()
+    (event,) = reports[1].events
+    assert event.time == pytest.approx(7.25, abs=EVENT_TIME_TOLERANCE_S)
+    assert event.end2_mass_after == pytest.approx(500.0, rel=1e-15)
+    assert run.event_count == 1
+    assert run.configuration.end2.mass == pytest.approx(500.0, rel=1e-15)
+
+
+def test_events_of_one_group_arriving_as_separate_requests_are_applied_together() -> None:
+    setup = build_run(scenario("s7_capture_ideal", duration=10.0))
+    run = Run(setup, schedule_scenario_events=False)
+    run.request(setup.scenario.events[:1])
+    run.request(setup.scenario.events[1:])
+    (event,) = run.advance(Controls()).events
+    assert event.end == 3  # both ends in one impulse
+    assert event.spin_rate_after == pytest.approx(event.spin_rate_before, rel=1e-9)
+
+
+def test_a_perigee_triggered_release_happens_at_the_centre_of_mass_perigee() -> None:
+    release = Event(id="throw", kind="release", end=1, trigger="perigee", time=100.0, mass=200.0)
+    setup = build_run(scenario("s7_capture_ideal", duration=9000.0, control_step=500.0, events=[release]))
+    run = Run(setup)
+    while not run.event_count:
+        report = run.advance(Controls())
+    (event,) = report.events
+    period = 2.0 * math.pi * math.sqrt(8.544e6**3 / setup.scenario.earth.mu)
+    assert event.time == pytest.approx(period, rel=1e-3)
+    assert math.cos(event.com_orbit_before.true_anomaly) == pytest.approx(1.0, abs=1e-9)
+
+
+def test_a_refused_event_is_recorded_and_the_run_goes_on() -> None:
+    capture = Event(
+        id="again", kind="capture", end=1, mass=100.0, velocity=Velocity(mode="relative", vector=[0.0, 0.0])
+    )
+    run = Run(build_run(scenario("s1_hanging", duration=10.0, control_step=5.0, events=[capture])))
+    report = run.advance(Controls())
+    (refusal,) = report.refusals
+    assert refusal.id == "again"
+    assert "add_mass" in refusal.reason
+    assert report.events == ()
+    assert run.status is RunStatus.RUNNING
+
+
+def test_reaching_an_end_stop_ends_the_run_exactly_at_the_stop() -> None:
+    base = scenario("s6_loss_circular_50", duration=400.0)
+    limits = base.actuators.model_copy(update={"z_max": 2000.0})
+    run = Run(build_run(base.model_copy(update={"actuators": limits})))
+    while run.status is RunStatus.RUNNING:
+        run.advance(Controls(motor_torque=0.0, axial_force=6250.0))
+    assert run.status is RunStatus.END_STOP
+    assert run.state.z == pytest.approx(2000.0, abs=1e-6)
+    assert run.state.time < 400.0
