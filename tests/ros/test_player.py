@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -16,7 +15,7 @@ import pytest
 from tether_ros.bags.analysis import read_topic
 from tether_ros.bags.synthetic import SyntheticRun, write_synthetic_bag
 
-from tests.ros.message_samples import REPOSITORY_ROOT
+from tests.ros.processes import start_python
 
 RUN = SyntheticRun(duration_s=10.0, step_s=0.05)
 STEPS = RUN.step_count + 1
@@ -32,19 +31,8 @@ def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return path
 
 
-def _start(arguments: list[str], env: dict[str, str]) -> subprocess.Popen[str]:
-    return subprocess.Popen(
-        [sys.executable, *arguments],
-        cwd=REPOSITORY_ROOT,
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-
-
 def _subscriber(env: dict[str, str], expect: int) -> subprocess.Popen[str]:
-    process = _start(["-m", "tests.ros.bag_peer", "subscribe", "--expect", str(expect), "--timeout-s", "40"], env)
+    process = start_python(["-m", "tests.ros.bag_peer", "subscribe", "--expect", str(expect), "--timeout-s", "40"], env)
     assert process.stdout is not None
     assert process.stdout.readline().strip() == "subscribed"
     return process
@@ -70,7 +58,7 @@ def _finish(process: subprocess.Popen[str]) -> tuple[int, str]:
 def test_tether_play_delivers_every_message_in_order_at_the_rate(bag: Path, ros_environment: dict[str, str]) -> None:
     subscriber = _subscriber(ros_environment, STEPS)
     started = time.monotonic()
-    player = _start(
+    player = start_python(
         ["-m", "tether_ros.cli.main", "play", str(bag), "--rate", str(RATE), "--wait-for", STATE_AND_EVENTS],
         ros_environment,
     )
@@ -97,7 +85,7 @@ def test_the_player_node_plays_only_the_window_asked_for(bag: Path, ros_environm
         f"start_offset_s:={start_s}",
         f"end_offset_s:={end_s}",
     ]
-    player = _start(
+    player = start_python(
         ["-m", "tether_ros.nodes.player", "--ros-args", *[item for arg in ros_args for item in ("-p", arg)]],
         ros_environment,
     )
@@ -110,7 +98,7 @@ def test_a_looping_player_repeats_the_window_until_stopped(bag: Path, ros_enviro
     window = [step for step in range(STEPS) if step * RUN.step_s <= 1.0 + 1e-9]
     repeats = 3
     subscriber = _subscriber(ros_environment, repeats * len(window))
-    player = _start(
+    player = start_python(
         [
             "-m",
             "tether_ros.cli.main",

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -19,7 +18,7 @@ from tether_ros.bags.reader import BagReader
 from tether_ros.bags.repair import repair_bag
 
 from tests.ros.bag_peer import STEP_NS
-from tests.ros.message_samples import REPOSITORY_ROOT
+from tests.ros.processes import start_python
 
 MESSAGES = 200
 LATCHED = 3
@@ -29,17 +28,6 @@ RECORDED_TIMEOUT_S = 30.0
 TOPICS = "[/clock, /tether/state, /tether/events]"
 
 
-def _start(arguments: list[str], env: dict[str, str]) -> subprocess.Popen[str]:
-    return subprocess.Popen(
-        [sys.executable, *arguments],
-        cwd=REPOSITORY_ROOT,
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-
-
 def _recorder(bag: Path, env: dict[str, str], *parameters: str, every_topic: bool = False) -> subprocess.Popen[str]:
     """A recorder of TOPICS, or of every topic (then /rosout and /parameter_events are excluded)."""
     ros_args = ["-p", f"output:={bag}", "-p", "flush_period_s:=0.2"]
@@ -47,11 +35,11 @@ def _recorder(bag: Path, env: dict[str, str], *parameters: str, every_topic: boo
         ros_args += ["-p", f"topics:={TOPICS}"]
     for parameter in parameters:
         ros_args += ["-p", parameter]
-    return _start(["-m", "tether_ros.nodes.recorder", "--ros-args", *ros_args], env)
+    return start_python(["-m", "tether_ros.nodes.recorder", "--ros-args", *ros_args], env)
 
 
 def _publisher(env: dict[str, str], rate_hz: float) -> subprocess.Popen[str]:
-    publisher = _start(
+    publisher = start_python(
         [
             "-m",
             "tests.ros.bag_peer",
