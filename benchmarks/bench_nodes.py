@@ -21,7 +21,7 @@ from tether_ros.runner.processes import node_processes
 
 ROOT = Path(__file__).resolve().parents[1]
 ROUND_TRIPS = 2000
-LOOP_STEPS = 2000
+LOOP_STEPS = 10000
 REPEATS = 2
 DOMAIN_ID = os.environ.get("TETHER_BENCH_DOMAIN_ID", "97")
 STEPS_LINE = re.compile(r"(\d+) steps in ([0-9.]+) s wall")

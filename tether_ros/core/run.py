@@ -14,6 +14,7 @@ from enum import StrEnum
 
 from tether_ros.core.build import RunSetup
 from tether_ros.core.control import ControlInputs
+from tether_ros.core.cruise import Cruise
 from tether_ros.core.dynamics import motor_rate
 from tether_ros.core.errors import EventRefusedError
 from tether_ros.core.events import EventReport
@@ -73,6 +74,9 @@ class Run:
     setup: RunSetup
     schedule_scenario_events: bool = True
     """False when the events arrive as requests instead (the dynamics node gets them from capture_event_node)."""
+    cruise: bool = True
+    """Carry one solver across boundaries where nothing changes (:mod:`tether_ros.core.cruise`); False starts
+    :func:`advance` afresh at every step."""
     configuration: Configuration = field(init=False)
     state: MotionState = field(init=False)
     step: int = 0
@@ -85,6 +89,7 @@ class Run:
     """Event groups whose trigger has not come yet."""
     released: list[ReleasedBody] = field(default_factory=list)
     """Every body that has left the tether, in order."""
+    _cruise: Cruise | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.configuration = self.setup.configuration
@@ -134,7 +139,10 @@ class Run:
         applied: list[EventReport] = []
         released: list[ReleasedBody] = []
         refusals: list[EventRefusal] = []
-        while True:
+        spent, cruised = self._cruise_to(target_s, controls)
+        if cruised is not None:
+            self.state = cruised
+        while cruised is None:
             triggers = [group.trigger for group in self.pending]
             remaining = target_s - self.state.time
             if remaining < TIME_RESOLUTION_S and not self._due_now():
@@ -174,6 +182,28 @@ class Run:
             self.step, self.time_ns, self.outputs(), self.status, spent, tuple(applied), tuple(released),
             tuple(refusals),
         )  # fmt: skip
+
+    def _cruise_to(self, target_s: float, controls: Controls) -> tuple[int, MotionState | None]:
+        """RHS evaluations spent and the state at ``target_s`` from the cruise (None: use :func:`advance`).
+
+        The cruise (module :mod:`tether_ros.core.cruise`) goes on while the controls and the configuration
+        are those it was started with and no trigger can fire before ``target_s``; otherwise it is dropped.
+        """
+        quiet = self.cruise and all(
+            isinstance(group.trigger, TimeTrigger) and group.trigger.time > target_s for group in self.pending
+        )
+        cruise = self._cruise
+        if not quiet:
+            self._cruise = None
+            return 0, None
+        if cruise is None or cruise.controls != controls or cruise.configuration is not self.configuration:
+            cruise = Cruise(
+                self.configuration, self.state, controls, self.setup.integrator, self.step_end_ns(self.step_count) / 1e9
+            )
+        before = cruise.nfev
+        state = cruise.reach(target_s)
+        self._cruise = None if state is None else cruise
+        return cruise.nfev - before, state
 
     def _due_now(self) -> bool:
         """A time-triggered group is due at the present instant (the end of the step counts)."""

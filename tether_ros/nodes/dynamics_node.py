@@ -193,14 +193,18 @@ class DynamicsNode(Node):
             self.publishers_by_topic[topic.name].publish(message)
 
     def finish(self) -> None:
+        loop_wall = time.monotonic() - self.started_wall
         for name, publisher in self.publishers_by_topic.items():
             if not publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S)):
                 self.get_logger().warning(f"{name}: not every subscriber acknowledged the last messages")
+        # Fast DDS acknowledges on its heartbeat period, so the wait is about a second whatever the run's
+        # length: it is reported apart from the loop's rate.
+        ack_wall = time.monotonic() - self.started_wall - loop_wall
         status = self.run.status
-        wall = time.monotonic() - self.started_wall
         self.get_logger().info(
             f"run {status.value} at step {self.run.step}, t = {self.run.time_ns / 1e9:.3f} s; "
-            f"{self.run.step} steps in {wall:.3f} s wall ({self.run.step / wall:.1f} steps/s)"
+            f"{self.run.step} steps in {loop_wall:.3f} s wall ({self.run.step / loop_wall:.1f} steps/s), "
+            f"then {ack_wall:.3f} s for every subscriber to acknowledge the last messages"
         )
         self.exit_code = EXIT_OK if status is RunStatus.COMPLETED else EXIT_FAILED
 

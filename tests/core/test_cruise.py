@@ -1,0 +1,105 @@
+"""The cruise: one solver across control-step boundaries, handing over to advance() where it must."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from tether_ros.core.build import build_run
+from tether_ros.core.cruise import Cruise
+from tether_ros.core.dynamics import EquationsOfMotion
+from tether_ros.core.integrator import IntegratorSettings, StepStatus, advance
+from tether_ros.core.run import Run, RunStatus
+from tether_ros.core.scenario import Event, Scenario, load_scenario
+from tether_ros.core.state import Controls, StateLayout
+
+from tests.core.cases import cartmell_config, hanging_state, s4_state
+from tests.core.test_integrator import Z_MAX, axial_config
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+SETTINGS = IntegratorSettings()
+HANDOVER_TOLERANCE_S = 1e-6
+"""s; the end-stop contact found after a cruise hands over, against one advance() over the whole span."""
+
+
+def scenario(name: str, **changes: object) -> Scenario:
+    return load_scenario(SCENARIOS / f"{name}.yaml").model_copy(update=changes)
+
+
+def test_a_cruise_samples_exactly_what_one_solve_ivp_call_over_the_span_gives() -> None:
+    config, start, controls = cartmell_config(), s4_state(), Controls(motor_torque=5e6)
+    boundaries = np.arange(1, 61) * 100.0
+    cruise = Cruise(config, start, controls, SETTINGS, float(boundaries[-1]))
+    layout = StateLayout.of(config)
+    sampled = np.array([layout.pack(cruise.reach(float(t))) for t in boundaries])  # type: ignore[arg-type]
+    reference = solve_ivp(
+        EquationsOfMotion(config, controls, start.z),
+        (0.0, float(boundaries[-1])),
+        layout.pack(start),
+        method="DOP853",
+        rtol=SETTINGS.rtol,
+        atol=SETTINGS.atol,
+        dense_output=True,
+    )
+    expected = reference.sol(boundaries).T
+    expected[-1] = reference.y[:, -1]
+    np.testing.assert_array_equal(sampled, expected)
+    # DOP853's dense output costs 3 evaluations per step; solve_ivp pays them on every step, a cruise only
+    # on the steps that hold a boundary.
+    assert 0 < cruise.nfev <= reference.nfev
+
+
+def test_a_cruise_gives_way_when_a_step_crosses_an_end_stop() -> None:
+    config = axial_config()
+    start = hanging_state(config)
+    controls = Controls(axial_force=-500.0)
+    contact = advance(config, start, controls, 5000.0)
+    assert contact.status is StepStatus.END_STOP
+    cruise = Cruise(config, start, controls, SETTINGS, 5000.0)
+    boundaries = np.arange(1.0, 5000.0, 10.0)
+    reached = [cruise.reach(float(t)) for t in boundaries if t < contact.state.time - 1000.0]
+    assert all(state is not None and state.z > -Z_MAX for state in reached)
+    assert cruise.reach(contact.state.time + 1.0) is None
+
+
+def test_an_open_loop_run_matches_chained_fresh_steps_within_the_tolerance() -> None:
+    def run_s4(cruise: bool) -> np.ndarray:
+        run = Run(build_run(scenario("s4_spinup_elliptic", duration=3000.0)), cruise=cruise)
+        while run.status is RunStatus.RUNNING:
+            run.advance(Controls(motor_torque=run.setup.scenario.controller.motor_torque))
+        return StateLayout.of(run.configuration).pack(run.state)
+
+    np.testing.assert_allclose(run_s4(True), run_s4(False), rtol=1e-8, atol=1e-6)
+
+
+def test_a_run_at_an_end_stop_reports_the_contact_where_advance_finds_it() -> None:
+    config = axial_config()
+    start = hanging_state(config)
+    contact = advance(config, start, Controls(axial_force=-500.0), 5000.0)
+    setup = build_run(scenario("s6_loss_circular_50", duration=5000.0, control_step=10.0, events=[]))
+    run = Run(setup)
+    run.configuration, run.state = config, start
+    while run.status is RunStatus.RUNNING:
+        run.advance(Controls(axial_force=-500.0))
+    assert run.status is RunStatus.END_STOP
+    assert run.state.z == -Z_MAX
+    assert run.state.time == pytest.approx(contact.state.time, abs=HANDOVER_TOLERANCE_S)
+
+
+def test_new_controls_or_a_pending_event_restart_the_solver_at_the_boundary() -> None:
+    loss = Event(id="drop", kind="loss", end=2, time=27.5, fraction=0.5)
+    run = Run(build_run(scenario("s1_hanging", duration=60.0, control_step=5.0, events=[loss])))
+    run.advance(Controls())
+    first = run._cruise
+    run.advance(Controls())
+    assert run._cruise is first is not None
+    run.advance(Controls(motor_torque=1.0))
+    assert run._cruise is not first
+    while run.state.time < 25.0:
+        run.advance(Controls())
+    run.advance(Controls())  # the loss falls inside this step: advance() locates it
+    assert run.event_count == 1
+    assert run._cruise is None

@@ -1,0 +1,109 @@
+"""One scipy solver carried across control-step boundaries while nothing the equations depend on changes.
+
+:func:`tether_ros.core.integrator.advance` starts ``solve_ivp`` afresh at every control step: step-size
+selection, at least one full step ending exactly on the boundary, and solve_ivp's set-up, for every step.
+While the held controls and the configuration stay the same, the right-hand side is the same smooth
+function on both sides of a boundary, so a :class:`Cruise` keeps one solver (the scenario's method and
+tolerances) running over the whole run and takes each boundary state from the dense output of the natural
+step that spans it. A run with open-loop controls and no events is then integrated exactly as a single
+``solve_ivp`` call over its duration, sampled at the boundaries, for a fraction of the cost per step.
+
+A cruise does not locate roots: it gives up (:meth:`Cruise.reach` returns None) when a natural step reaching
+the boundary crosses an axial end stop, and :class:`tether_ros.core.run.Run` integrates that control step
+with :func:`advance`, which finds the contact instant. Runs with root triggers pending use :func:`advance`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
+
+from tether_ros.core.dynamics import EquationsOfMotion
+from tether_ros.core.errors import IntegrationFailedError
+from tether_ros.core.integrator import IntegratorSettings, check_controls
+from tether_ros.core.model import Configuration
+from tether_ros.core.state import Controls, MotionState, StateLayout
+from tether_ros.core.tether import FloatArray
+
+SOLVERS: dict[str, type[OdeSolver]] = {
+    "DOP853": DOP853,
+    "RK45": RK45,
+    "RK23": RK23,
+    "Radau": Radau,
+    "BDF": BDF,
+    "LSODA": LSODA,
+}
+"""scipy's solver class for each :data:`tether_ros.core.integrator.METHODS` name."""
+
+Z_INDEX = 3
+"""Index of z in the integrator vector of an axial layout."""
+
+
+class Cruise:
+    """A solver from ``state`` to ``t_bound`` with ``controls`` held, sampled at increasing boundary times."""
+
+    def __init__(
+        self,
+        config: Configuration,
+        state: MotionState,
+        controls: Controls,
+        settings: IntegratorSettings,
+        t_bound: float,
+    ) -> None:
+        check_controls(config, state, controls)
+        self.configuration = config
+        self.controls = controls
+        self._layout = StateLayout.of(config)
+        self._held = state
+        # A facility at a stop and moving out crosses it in the first step, so that case hands over too.
+        self._z_max = config.model.limits.z_max if config.model.axial_drive else None
+        self._solver = SOLVERS[settings.method](
+            EquationsOfMotion(config, controls, state.z),
+            state.time,
+            self._layout.pack(state),
+            t_bound,
+            rtol=settings.rtol,
+            atol=settings.atol,
+            max_step=settings.max_step,
+        )
+        self._dense: Callable[[float], FloatArray] | None = None
+
+    @property
+    def nfev(self) -> int:
+        """Right-hand-side evaluations so far."""
+        return int(self._solver.nfev)
+
+    def reach(self, end: float) -> MotionState | None:
+        """The state at ``end`` (no earlier than the previous call's), or None if an end stop is crossed first.
+
+        None means the natural step reaching ``end`` crosses ``|z| = z_max`` (possibly after ``end``); the cruise
+        is then spent and the caller integrates from the previous boundary with :func:`advance`.
+        """
+        solver = self._solver
+        while solver.t < end:
+            z_before = float(solver.y[Z_INDEX]) if self._z_max is not None else 0.0
+            message = solver.step()
+            if solver.status == "failed":
+                raise IntegrationFailedError(str(message), float(solver.t))
+            self._dense = None
+            if self._z_max is not None and _crosses_stop(z_before, float(solver.y[Z_INDEX]), self._z_max):
+                return None
+        if solver.t == end:
+            vector: FloatArray = solver.y
+        else:
+            if self._dense is None:
+                self._dense = solver.dense_output()
+            vector = self._dense(end)
+        return self._layout.unpack(end, vector, self._held)
+
+
+def _crosses_stop(z_before: float, z_after: float, z_max: float) -> bool:
+    """A step from ``z_before`` to ``z_after`` reaches ``+z_max`` going up or ``-z_max`` going down.
+
+    The same test as solve_ivp's terminal events (a sign change of ``z - z_max`` upwards, ``z + z_max``
+    downwards, zero included), so the cruise hands over exactly where :func:`advance` would stop.
+    """
+    upper = z_before - z_max <= 0.0 <= z_after - z_max
+    lower = z_before + z_max >= 0.0 >= z_after + z_max
+    return upper or lower
