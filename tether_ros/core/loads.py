@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tether_ros.core.dynamics import accelerations
+from tether_ros.core.dynamics import Vector5, accelerations
 from tether_ros.core.model import Configuration
 from tether_ros.core.state import Controls, MotionState
 from tether_ros.core.tether import FloatArray, line_integral, line_moments
@@ -39,8 +39,13 @@ def _axial_acceleration_of_facility(state: MotionState, radial_accel: float, pol
     return radial * math.cos(state.psi) + transverse * math.sin(state.psi)
 
 
-def root_load(config: Configuration, state: MotionState, controls: Controls, end: int) -> RootLoad:
-    """Axial load at the root of the sub-span towards ``end`` (1 or 2)."""
+def root_load(
+    config: Configuration, state: MotionState, controls: Controls, end: int, accel: Vector5 | None = None
+) -> RootLoad:
+    """Axial load at the root of the sub-span towards ``end`` (1 or 2).
+
+    ``accel``: the generalised accelerations at ``state`` under ``controls``, when the caller has them.
+    """
     body = config.end_body(end)
     length, z = config.half_length, state.z
     side = 1.0 if end == 1 else -1.0
@@ -51,19 +56,23 @@ def root_load(config: Configuration, state: MotionState, controls: Controls, end
     outboard_mass = line.mass + body.mass
     outboard_first = line.first_moment - z * line.mass + body.mass * end_arm
 
-    accel = accelerations(config, controls, state)
+    if accel is None:
+        accel = accelerations(config, controls, state)
     along_accel = _axial_acceleration_of_facility(state, accel[0], accel[1]) - accel[3]
     inertial = outboard_mass * along_accel - outboard_first * state.spin_rate**2
 
     mu, r, cos_psi = config.model.earth.mu, state.r, math.cos(state.psi)
 
+    r_cos = r * cos_psi
+
     def gravity_along(offset: FloatArray) -> FloatArray:
-        distance_squared = r * r + offset * offset + 2.0 * r * offset * cos_psi
-        along: FloatArray = -mu * (r * cos_psi + offset) / (distance_squared * np.sqrt(distance_squared))
+        distance_squared = r * r + offset * (offset + 2.0 * r_cos)
+        along: FloatArray = -mu * (r_cos + offset) / (distance_squared * np.sqrt(distance_squared))
         return along
 
     gravity = line_integral(tether, lower, upper, lambda u: gravity_along(u - z))
-    gravity += body.mass * float(gravity_along(np.array([end_arm]))[0])
+    end_distance_squared = r * r + end_arm * (end_arm + 2.0 * r_cos)
+    gravity -= body.mass * mu * (r_cos + end_arm) / (end_distance_squared * math.sqrt(end_distance_squared))
     load = side * (gravity - inertial)
     root_area = float(tether.area(np.array([abs(z)]))[0])
     papers = (body.mass * abs(end_arm) + abs(line.first_moment - z * line.mass)) * state.psi_dot**2

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tether_ros.core.dynamics import angular_momentum, kinetic_energy, potential_energy
+from tether_ros.core.dynamics import accelerations, angular_momentum, kinetic_energy, potential_energy
 from tether_ros.core.kinematics import (
     Vector3,
     com_offset,
@@ -85,7 +85,8 @@ def derived_outputs(config: Configuration, state: MotionState, controls: Control
     facility_r, facility_v = facility_position(state), facility_velocity(state)
     com_r, com_v = com_position(config, state), com_velocity(config, state)
     ends = {end: (end_position(config, state, end), end_velocity(config, state, end)) for end in (1, 2)}
-    loads = {end: root_load(config, state, controls, end) for end in (1, 2)}
+    accel = accelerations(config, controls, state)
+    loads = {end: root_load(config, state, controls, end, accel) for end in (1, 2)}
     kinetic, potential = kinetic_energy(config, state), potential_energy(config, state)
     return TetherOutputs(
         time=state.time,

@@ -143,10 +143,21 @@ def _quadrature(lower: float, upper: float) -> tuple[FloatArray, FloatArray]:
     return np.concatenate(all_nodes), np.concatenate(all_weights)
 
 
-def line_moments(tether: Tether, lower: float, upper: float) -> LineMoments:
-    """Exact mass moments of the material between ``u = lower`` and ``u = upper``."""
+# Outputs ask for the same stretch at every step while z is held: a few entries spare the quadrature.
+@lru_cache(maxsize=16)
+def _density_nodes(tether: Tether, lower: float, upper: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Quadrature nodes ``u`` and weights on ``[lower, upper]`` and ``lam(u)`` there (read-only arrays)."""
     u, w = _quadrature(lower, upper)
     density = tether.line_density(np.abs(u))
+    for array in (u, w, density):
+        array.flags.writeable = False
+    return u, w, density
+
+
+@lru_cache(maxsize=16)
+def line_moments(tether: Tether, lower: float, upper: float) -> LineMoments:
+    """Exact mass moments of the material between ``u = lower`` and ``u = upper``."""
+    u, w, density = _density_nodes(tether, lower, upper)
     radius_squared = tether.area(np.abs(u)) / math.pi
     return LineMoments(
         mass=float(w @ density),
@@ -158,8 +169,8 @@ def line_moments(tether: Tether, lower: float, upper: float) -> LineMoments:
 
 def line_integral(tether: Tether, lower: float, upper: float, weight: Callable[[FloatArray], FloatArray]) -> float:
     """Integral of ``lam(u) * weight(u) du`` over the material between ``lower`` and ``upper``."""
-    u, w = _quadrature(lower, upper)
-    return float(w @ (tether.line_density(np.abs(u)) * weight(u)))
+    u, w, density = _density_nodes(tether, lower, upper)
+    return float(w @ (density * weight(u)))
 
 
 def gravity_elements(tether: Tether, elements_per_subspan: int) -> tuple[FloatArray, FloatArray]:
