@@ -3,13 +3,15 @@
 Each control step of a lockstep run is one round trip between the dynamics node and the controller (state
 out, command back), plus the integration, the derived outputs and the messages for the recorder. The ratio
 of the loop's steps per wall second to the bare round trips per second of a publisher/subscriber pair on
-the same machine shows what the simulator adds to DDS. Prints numbers, asserts nothing; best of REPEATS.
+the same machine shows what the simulator adds to DDS. Prints numbers, asserts nothing. The loop's rate
+is the dynamics node's own count (first step to last); the end-of-run acknowledgement wait is not in it.
 """
 
 from __future__ import annotations
 
 import os
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -20,9 +22,9 @@ from tether_ros.core.scenario import load_scenario, scenario_to_yaml
 from tether_ros.runner.processes import node_processes
 
 ROOT = Path(__file__).resolve().parents[1]
-ROUND_TRIPS = 2000
+ROUND_TRIPS = 10000
 LOOP_STEPS = 10000
-REPEATS = 2
+REPEATS = 3
 DOMAIN_ID = os.environ.get("TETHER_BENCH_DOMAIN_ID", "97")
 STEPS_LINE = re.compile(r"(\d+) steps in ([0-9.]+) s wall")
 
@@ -71,12 +73,23 @@ def loop_steps_per_s(work_dir: Path) -> float:
 
 
 def main() -> None:
+    # The two are measured in turn, REPEATS times, so that each ratio compares runs seconds apart: this
+    # machine's speed drifts by 2x over minutes, which would swamp a ratio of one run of each.
+    pairs: list[tuple[float, float]] = []
     with tempfile.TemporaryDirectory(prefix="bench_nodes_") as directory:
-        bare = max(bare_round_trips_per_s() for _ in range(REPEATS))
-        loop = max(loop_steps_per_s(Path(directory)) for _ in range(REPEATS))
-    print(f"bare rclpy round trips (TetherCommand, reliable, 2 processes): {bare:8.1f} /s (best of {REPEATS})")
-    print(f"lockstep loop, 3 nodes + recorder (S1, 0.1 s steps):           {loop:8.1f} steps/s (best of {REPEATS})")
-    print(f"full loop / bare round trip: {loop / bare:.2f} (goal >= 0.6)")
+        for repeat in range(REPEATS):
+            bare = bare_round_trips_per_s()
+            loop = loop_steps_per_s(Path(directory))
+            pairs.append((bare, loop))
+            print(f"run {repeat + 1}: bare rclpy round trips {bare:7.1f} /s, lockstep loop {loop:7.1f} steps/s, "
+                  f"ratio {loop / bare:.2f}", flush=True)  # fmt: skip
+    ratios = sorted(loop / bare for bare, loop in pairs)
+    bare_median = statistics.median(bare for bare, _ in pairs)
+    loop_median = statistics.median(loop for _, loop in pairs)
+    print(f"bare rclpy round trips (TetherCommand, reliable, 2 processes): median {bare_median:8.1f} /s")
+    print(f"lockstep loop, 3 nodes + recorder (S1, {LOOP_STEPS} steps of 0.1 s): median {loop_median:8.1f} steps/s")
+    print(f"full loop / bare round trip: median {statistics.median(ratios):.2f} of {REPEATS} pairs "
+          f"(range {ratios[0]:.2f}-{ratios[-1]:.2f}; goal >= 0.6)")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -18,6 +18,8 @@ from tether_msgs.msg import TetherCommand
 from tether_ros.nodes.common import make_executor
 
 QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+WARM_UP = 500
+"""Round trips before the timed ones (the first ones pay for discovery and page faults)."""
 
 
 def pong() -> None:
@@ -34,6 +36,7 @@ def ping(count: int) -> None:
     node = Node("bench_ping")
     publisher = node.create_publisher(TetherCommand, "/bench/ping", QOS)
     received: list[int] = []
+
     def on_pong(message: TetherCommand) -> None:
         received.append(message.step)
 
@@ -44,12 +47,18 @@ def ping(count: int) -> None:
         executor.spin_once(timeout_sec=0.05)
     time.sleep(0.5)  # let discovery settle in both directions
     message = TetherCommand()
-    started = time.monotonic()
-    for step in range(count):
+
+    def round_trip(step: int) -> None:
         message.step = step
         publisher.publish(message)
         while not received or received[-1] != step:
             executor.spin_once(timeout_sec=1.0)
+
+    for step in range(WARM_UP):
+        round_trip(step)
+    started = time.monotonic()
+    for step in range(WARM_UP, WARM_UP + count):
+        round_trip(step)
     elapsed = time.monotonic() - started
     print(f"ROUNDTRIPS {count} {elapsed:.6f}", flush=True)
 

@@ -268,6 +268,8 @@ class Record(_Section):
 
 
 class Publish(_Section):
+    orbit_every: Annotated[int, Field(ge=1)] = 10
+    """Publish the osculating elements of the centre of mass and the facility every this many control steps."""
     markers_every: Annotated[int, Field(ge=1)] = 10
     """Publish the MarkerArray every this many control steps."""
     released_every: Annotated[int, Field(ge=1)] = 10

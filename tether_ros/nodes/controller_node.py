@@ -12,13 +12,15 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
+from operator import itemgetter
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from tether_msgs.msg import PayloadEventReport, TetherCommand, TetherState
 
-from tether_ros import convert, topics
+from tether_ros import cdr, convert, topics
 from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.core.build import build_run
 from tether_ros.core.control import Controller
@@ -40,12 +42,35 @@ PARAMETERS = (
 )
 
 _COORDINATES = ("r", "theta", "psi", "z", "beta", "r_dot", "theta_dot", "psi_dot", "z_dot", "beta_dot")
+_STATE_CODEC = cdr.codec(topics.STATE.type_name)
+_COMMAND_CODEC = cdr.codec(topics.COMMAND.type_name)
+_READ_STATE = itemgetter(
+    *(
+        _STATE_CODEC.index(name)
+        for name in ("header.stamp.sec", "header.stamp.nanosec", "step", "event_count", "end1_mass", "end2_mass")
+        + _COORDINATES
+    )
+)
 
 
-def motion_state(message: TetherState) -> MotionState:
-    """The core state a TetherState message describes."""
-    stamp = message.header.stamp
-    return MotionState(time=stamp.sec + stamp.nanosec * 1e-9, **{name: getattr(message, name) for name in _COORDINATES})
+@dataclass(frozen=True)
+class StateSample:
+    """What the controller reads of a TetherState."""
+
+    time_ns: int
+    step: int
+    event_count: int
+    end1_mass: float
+    end2_mass: float
+    state: MotionState
+
+
+def read_state(data: bytes) -> StateSample:
+    """The controller's view of a serialised TetherState (decoded with :mod:`tether_ros.cdr`, no rclpy object)."""
+    sec, nanosec, step, event_count, end1_mass, end2_mass, *coordinates = _READ_STATE(_STATE_CODEC.decode(data))
+    time_ns = sec * 1_000_000_000 + nanosec
+    state = MotionState(time=sec + nanosec * 1e-9, **dict(zip(_COORDINATES, coordinates, strict=True)))
+    return StateSample(time_ns, step, event_count, end1_mass, end2_mass, state)
 
 
 def with_end_masses(configuration: Configuration, end1_mass: float, end2_mass: float) -> Configuration:
@@ -75,9 +100,9 @@ class ControllerNode(Node):
         self.configuration = setup.configuration
         self.controller = Controller(setup.controller)
         self.reports_seen = 0
-        self.held: TetherState | None = None
+        self.held: StateSample | None = None
         self.publisher = self.create_publisher(TetherCommand, topics.COMMAND.name, to_rclpy(topics.COMMAND.qos))
-        self.create_subscription(TetherState, topics.STATE.name, self.on_state, to_rclpy(topics.STATE.qos))
+        self.create_subscription(TetherState, topics.STATE.name, self.on_state, to_rclpy(topics.STATE.qos), raw=True)
         self.create_subscription(PayloadEventReport, topics.EVENTS.name, self.on_event, to_rclpy(topics.EVENTS.qos))
         # A wall-clock timer: simulation time stands still while the dynamics waits for this command.
         self.create_timer(RETRY_PERIOD_S, self.retry_held, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -89,8 +114,8 @@ class ControllerNode(Node):
         self.get_logger().info(f"event {report.id!r} ({kind}): modes now {'+'.join(self.controller.modes)}")
         self.retry_held()
 
-    def on_state(self, message: TetherState) -> None:
-        self.held = message
+    def on_state(self, data: bytes) -> None:
+        self.held = read_state(data)
         self.retry_held()
 
     def retry_held(self) -> None:
@@ -103,11 +128,10 @@ class ControllerNode(Node):
         if message.step >= self.step_count:
             return  # the final state: no step follows it
         self.configuration = with_end_masses(self.configuration, message.end1_mass, message.end2_mass)
-        inputs = control_inputs(self.configuration, motion_state(message))
+        inputs = control_inputs(self.configuration, message.state)
         command = self.controller.command(inputs, self.control_step)
-        time_ns = message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
-        fields = convert.command_fields(command, message.step + 1, time_ns)
-        self.publisher.publish(convert.fill_rclpy(TetherCommand(), fields))
+        fields = convert.command_fields(command, message.step + 1, message.time_ns)
+        self.publisher.publish(_COMMAND_CODEC.encode(fields))
 
 
 def main(argv: Sequence[str] | None = None) -> int:

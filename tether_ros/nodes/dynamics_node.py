@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from operator import itemgetter
+from typing import Any
 
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
@@ -28,7 +30,7 @@ from tether_msgs.msg import (
 )
 from visualization_msgs.msg import MarkerArray
 
-from tether_ros import convert, topics
+from tether_ros import cdr, convert, topics
 from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.core.build import build_run
 from tether_ros.core.errors import ModelParameterError, StateValueError
@@ -43,6 +45,8 @@ NODE_NAME = "dynamics_node"
 ACK_TIMEOUT_S = 10.0
 """Wall seconds to wait at the end for subscribers to acknowledge the last messages."""
 STARTUP_POLL_S = 0.02
+_COMMAND_CODEC = cdr.codec(topics.COMMAND.type_name)
+_READ_COMMAND = itemgetter(*(_COMMAND_CODEC.index(name) for name in ("step", "motor_torque", "axial_force")))
 WAIT_REPORT_INTERVAL_S = 5.0
 
 PARAMETERS = (
@@ -101,7 +105,15 @@ class DynamicsNode(Node):
             for topic in topics.ALL_TOPICS
             if topic.name in self.message_types
         }
-        self.create_subscription(TetherCommand, topics.COMMAND.name, self.on_command, to_rclpy(topics.COMMAND.qos))
+        # Flat messages go out as CDR bytes packed by tether_ros.cdr, the rest through rclpy message objects.
+        self.encoders: dict[str, Callable[[convert.Fields], Any]] = {
+            topic.name: _encoder(topic.type_name, self.message_types[topic.name])
+            for topic in topics.ALL_TOPICS
+            if topic.name in self.message_types
+        }
+        self.create_subscription(
+            TetherCommand, topics.COMMAND.name, self.on_command, to_rclpy(topics.COMMAND.qos), raw=True
+        )
         self.create_subscription(
             PayloadEventRequest, topics.EVENT_REQUESTS.name, self.on_request, to_rclpy(topics.EVENT_REQUESTS.qos)
         )
@@ -141,15 +153,16 @@ class DynamicsNode(Node):
             self.paced_timer.reset()
 
     # ---------------------------------------------------------------- inputs
-    def on_command(self, message: TetherCommand) -> None:
+    def on_command(self, data: bytes) -> None:
+        step, motor_torque, axial_force = _READ_COMMAND(_COMMAND_CODEC.decode(data))
         try:
-            controls = Controls(message.motor_torque, message.axial_force)
+            controls = Controls(motor_torque, axial_force)
         except StateValueError as error:
-            self.get_logger().error(f"ignoring command for step {message.step}: {error}")
+            self.get_logger().error(f"ignoring command for step {step}: {error}")
             return
         self.latest = controls
         if self.mode == "lockstep":
-            self.commands[message.step] = controls
+            self.commands[step] = controls
             self.step_if_ready()
 
     def on_request(self, message: PayloadEventRequest) -> None:
@@ -188,9 +201,11 @@ class DynamicsNode(Node):
                 print(f"PROGRESS {self.run.time_ns / 1e9:.3f} {self.run.event_count}", flush=True)
 
     def publish_state(self, report: StepReport | None = None) -> None:
-        for topic, fields in outbox.boundary_messages(self.run, report):
-            message = convert.fill_rclpy(self.message_types[topic.name](), fields)
-            self.publishers_by_topic[topic.name].publish(message)
+        messages = outbox.boundary_messages(self.run, report)
+        # The state first: the controller waits for it, and every publish before it would delay the loop.
+        messages.sort(key=lambda message: message[0] is not topics.STATE)
+        for topic, fields in messages:
+            self.publishers_by_topic[topic.name].publish(self.encoders[topic.name](fields))
 
     def finish(self) -> None:
         loop_wall = time.monotonic() - self.started_wall
@@ -207,6 +222,14 @@ class DynamicsNode(Node):
             f"then {ack_wall:.3f} s for every subscriber to acknowledge the last messages"
         )
         self.exit_code = EXIT_OK if status is RunStatus.COMPLETED else EXIT_FAILED
+
+
+def _encoder(type_name: str, message_type: Any) -> Callable[[convert.Fields], Any]:
+    """CDR bytes from :mod:`tether_ros.cdr` for a flat type, else a filled rclpy message."""
+    try:
+        return cdr.codec(type_name).encode
+    except cdr.NotFlatError:
+        return lambda fields: convert.fill_rclpy(message_type(), fields)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -5,9 +5,9 @@ periodically; each is subscribed with the QoS rosbag2 would request (reliable an
 local only when every publisher offers them, so latched messages published before the recorder
 started are recorded too), and the publishers' offered profiles are stored in the bag.
 
-Times: log time is the receive time in simulation time, i.e. the latest ``/clock`` received
-(``time_source: system`` uses the wall clock instead); publish time is the message's header
-stamp, or its log time when it has none. SIGINT and SIGTERM close the bag properly after
+Times: log time is the receive time in simulation time, i.e. the latest ``/clock`` received, or the
+message's own stamp when that is later (``time_source: system`` uses the wall clock instead); publish
+time is the message's header stamp, or its log time when it has none. SIGINT and SIGTERM close the bag properly after
 taking what is already queued.
 
     ros2 run tether_ros recorder --ros-args -p output:=bags/run1 -p topics:="[/clock, /tether/state]"
@@ -228,7 +228,12 @@ class Recorder(Node):
             if is_clock and stamp is not None:
                 self._clock_ns = max(stamp, 0)
             if record:
-                log_time = time.time_ns() if system_time else self._clock_ns
+                if system_time:
+                    log_time = time.time_ns()
+                else:
+                    # A stamp ahead of the clock: the message's /clock is still on its way (the dynamics
+                    # node publishes a step's state before that step's /clock, to spare the controller).
+                    log_time = self._clock_ns if stamp is None else max(self._clock_ns, stamp)
                 writer.write(topic, data, log_time, log_time if stamp is None or stamp < 0 else stamp)
 
         return on_message

@@ -1,8 +1,9 @@
 """What is published at each step boundary, in order: one list that the dynamics node and headless share.
 
 At the boundary that ends step ``k``: ``/clock``, the reports of the events applied during the step and the
-bodies they released, the state, the orbits (centre of mass, facility, and every released body every
-``released_every`` steps), the released bodies' tracks, and the markers every ``markers_every`` steps.
+bodies they released, the state, the orbits of the centre of mass and the facility every ``orbit_every``
+steps, every released body's track and orbit every ``released_every`` steps, and the markers every
+``markers_every`` steps (the ``publish`` section of the scenario).
 """
 
 from __future__ import annotations
@@ -32,8 +33,9 @@ def boundary_messages(run: Run, report: StepReport | None = None) -> list[Messag
         for body in report.released:
             messages.append((topics.RELEASED, convert.released_fields(body.state_at(body.release_time), time_ns)))
     messages.append((topics.STATE, convert.state_fields(outputs, run.step, time_ns, run.event_count)))
-    messages.append((topics.ORBIT, convert.orbit_fields(outputs.com_orbit, time_ns)))
-    messages.append((topics.ORBIT, convert.orbit_fields(outputs.facility_orbit, time_ns)))
+    if run.step % publish.orbit_every == 0:
+        messages.append((topics.ORBIT, convert.orbit_fields(outputs.com_orbit, time_ns)))
+        messages.append((topics.ORBIT, convert.orbit_fields(outputs.facility_orbit, time_ns)))
     if run.released and run.step % publish.released_every == 0:
         for body in run.released:
             state = body.state_at(time_ns / 1e9)

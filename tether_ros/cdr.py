@@ -1,0 +1,175 @@
+"""CDR bytes of the flat per-step messages straight from field values, and back, through ``struct``.
+
+rclpy turns a message into CDR through a Python object with a property per field: filling a
+``TetherState`` and serialising it costs about 55 us, deserialising it about 40 us, and both sit on the
+lockstep loop's critical path (dynamics -> controller -> dynamics) at every control step. The per-step
+messages are flat: primitives, nested messages of primitives and strings. Their encoding (XCDR1, little
+endian, as rmw_fastrtps writes it) is a ``struct`` format whose padding depends only on the strings'
+lengths, so a :class:`FlatCodec` compiled from the message definition packs the same bytes in a few
+microseconds. The definitions come from the project typestore (rosbags), the one the bags are written with;
+tests check each codec byte for byte against rclpy's ``serialize_message`` and ``deserialize_message``.
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Mapping
+from functools import cache
+from typing import Any
+
+from rosbags.interfaces import Nodetype
+
+from tether_ros.bags.types import project_typestore
+
+ENCAPSULATION = b"\x00\x01\x00\x00"
+"""CDR little endian, the 4 bytes that start every rmw serialised message."""
+
+PRIMITIVES = {
+    "bool": "?",
+    "byte": "B",
+    "octet": "B",
+    "char": "B",
+    "uint8": "B",
+    "int8": "b",
+    "int16": "h",
+    "uint16": "H",
+    "int32": "i",
+    "uint32": "I",
+    "int64": "q",
+    "uint64": "Q",
+    "float32": "f",
+    "float64": "d",
+}
+"""struct codes of the ROS primitive types a flat message may hold."""
+
+STRING = "string"
+_DEFAULTS = {"?": False, "f": 0.0, "d": 0.0}
+
+
+class NotFlatError(TypeError):
+    """A message type holds an array, a sequence or a bounded string: FlatCodec does not encode it."""
+
+
+class CdrDecodeError(ValueError):
+    """Bytes that are not a CDR message of the codec's type (too short, wrong encapsulation)."""
+
+
+Leaf = tuple[tuple[str, ...], str]
+"""Field path from the message root, and its struct code (or ``string``)."""
+
+
+def _leaves(type_name: str, prefix: tuple[str, ...] = ()) -> list[Leaf]:
+    typestore = project_typestore()
+    leaves: list[Leaf] = []
+    for name, (node_type, detail) in typestore.fielddefs[type_name][1]:
+        path = (*prefix, name)
+        if node_type == Nodetype.NAME:
+            leaves += _leaves(str(detail), path)
+        elif node_type == Nodetype.BASE and detail[0] == STRING and not detail[1]:
+            leaves.append((path, STRING))
+        elif node_type == Nodetype.BASE and detail[0] in PRIMITIVES:
+            leaves.append((path, PRIMITIVES[detail[0]]))
+        else:
+            raise NotFlatError(f"{type_name}.{name}: {node_type.name} {detail} is not a flat field")
+    return leaves
+
+
+def _format(codes: list[str], string_lengths: tuple[int, ...]) -> str:
+    """struct format of the payload for strings of these byte lengths (NUL excluded)."""
+    parts = ["<4s"]
+    offset = 0
+    lengths = iter(string_lengths)
+    for code in codes:
+        if code == STRING:
+            size = next(lengths) + 1
+            parts.append("x" * (-offset % 4) + f"I{size}s")
+            offset += -offset % 4 + 4 + size
+        else:
+            size = struct.calcsize(code)
+            parts.append("x" * (-offset % size) + code)
+            offset += -offset % size + size
+    return "".join(parts)
+
+
+class FlatCodec:
+    """Encode and decode one flat message type; values in the order of :attr:`paths` (dotted names)."""
+
+    def __init__(self, type_name: str) -> None:
+        self.type_name = type_name
+        leaves = _leaves(type_name)
+        self.paths = tuple(".".join(path) for path, _ in leaves)
+        self._keys = tuple(path for path, _ in leaves)
+        self._codes = [code for _, code in leaves]
+        self._string_at = tuple(i for i, code in enumerate(self._codes) if code == STRING)
+        self._structs: dict[tuple[int, ...], struct.Struct] = {}
+        self._prefix_offsets: dict[tuple[int, tuple[int, ...]], int] = {}
+
+    def index(self, path: str) -> int:
+        """Position of the field ``path`` (e.g. ``header.stamp.sec``) in :meth:`decode`'s tuple."""
+        return self.paths.index(path)
+
+    def _struct(self, string_lengths: tuple[int, ...]) -> struct.Struct:
+        compiled = self._structs.get(string_lengths)
+        if compiled is None:
+            compiled = self._structs[string_lengths] = struct.Struct(_format(self._codes, string_lengths))
+        return compiled
+
+    def encode(self, fields: Mapping[str, Any]) -> bytes:
+        """CDR bytes of the message with ``fields`` (nested mappings; a missing field takes its default)."""
+        values: list[Any] = [ENCAPSULATION]
+        lengths: list[int] = []
+        for path, code in zip(self._keys, self._codes, strict=True):
+            value: Any = fields
+            for key in path:
+                value = value.get(key) if value is not None else None
+            if code == STRING:
+                text = (value or "").encode()
+                lengths.append(len(text))
+                values += (len(text) + 1, text)
+            else:
+                values.append(_DEFAULTS.get(code, 0) if value is None else value)
+        return self._struct(tuple(lengths)).pack(*values)
+
+    def decode(self, data: bytes) -> tuple[Any, ...]:
+        """Field values in :attr:`paths` order (strings as ``str``) from CDR bytes of this type.
+
+        Bytes past the message (DDS pads payloads to a multiple of 4) are ignored.
+        """
+        try:
+            lengths = self._string_lengths(data)
+            raw = self._struct(lengths).unpack_from(data)
+        except struct.error as error:
+            raise CdrDecodeError(f"{self.type_name}: {len(data)} bytes do not hold one: {error}") from None
+        if raw[0][:2] != ENCAPSULATION[:2]:
+            raise CdrDecodeError(f"{self.type_name}: encapsulation {raw[0].hex()} is not little-endian CDR")
+        if not lengths:
+            return raw[1:]
+        values: list[Any] = []
+        position = 1
+        for code in self._codes:
+            if code == STRING:
+                values.append(raw[position + 1][:-1].decode(errors="replace"))
+                position += 2
+            else:
+                values.append(raw[position])
+                position += 1
+        return tuple(values)
+
+    def _string_lengths(self, data: bytes) -> tuple[int, ...]:
+        """Byte lengths of the strings, read from their length prefixes in order."""
+        lengths: tuple[int, ...] = ()
+        for string_index in self._string_at:
+            key = (string_index, lengths)
+            offset = self._prefix_offsets.get(key)
+            if offset is None:
+                end = struct.calcsize(_format(self._codes[:string_index], lengths))
+                offset = self._prefix_offsets[key] = end + (-(end - len(ENCAPSULATION)) % 4)
+            (size,) = struct.unpack_from("<I", data, offset)
+            lengths = (*lengths, size - 1)
+        return lengths
+
+
+@cache
+def codec(type_name: str) -> FlatCodec:
+    """The codec of ``pkg/msg/Type``, compiled once."""
+    return FlatCodec(type_name)
