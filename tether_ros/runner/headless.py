@@ -8,11 +8,12 @@ written (and ``/clock``), then the controller's command for step ``k + 1``, stam
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tether_ros import convert, topics
+from tether_ros import cdr, convert, topics
 from tether_ros.bags.errors import BagExistsError
 from tether_ros.bags.metadata import SCENARIO_KEY, SCENARIO_NAME_KEY
 from tether_ros.bags.types import serialize
@@ -67,21 +68,32 @@ def recorded_topics(scenario: Scenario) -> tuple[topics.Topic, ...]:
 
 
 class _Recorder:
-    """Serialises message fields with rosbags and writes them, skipping topics the scenario leaves out."""
+    """Serialises message fields and writes them, skipping topics the scenario leaves out.
+
+    Flat types are packed by :mod:`tether_ros.cdr`, as the dynamics and controller nodes publish them (the
+    same bytes); the others (markers) go through rosbags.
+    """
 
     def __init__(self, bag: BagWriter, scenario: Scenario) -> None:
         self.bag = bag
         self.topics = {topic.name: topic for topic in recorded_topics(scenario)}
+        self.encoders = {topic.name: _encoder(topic.type_name) for topic in self.topics.values()}
         for topic in self.topics.values():
             bag.add_topic(topic.name, topic.type_name, [topic.qos])
 
     def write(self, topic: topics.Topic, fields: dict[str, Any], log_time_ns: int) -> None:
         if topic.name not in self.topics:
             return
-        message = convert.build_rosbags(topic.type_name, fields)
         stamp = fields.get("header", {}).get("stamp")
         publish_ns = log_time_ns if stamp is None else stamp["sec"] * 1_000_000_000 + stamp["nanosec"]
-        self.bag.write(topic.name, serialize(message, topic.type_name), log_time_ns, publish_ns)
+        self.bag.write(topic.name, self.encoders[topic.name](fields), log_time_ns, publish_ns)
+
+
+def _encoder(type_name: str) -> Callable[[dict[str, Any]], bytes]:
+    try:
+        return cdr.codec(type_name).encode
+    except cdr.NotFlatError:
+        return lambda fields: serialize(convert.build_rosbags(type_name, fields), type_name)
 
 
 def run_headless(scenario: Scenario, output: Path | str, progress: Progress | None = None) -> RunSummary:
