@@ -228,9 +228,19 @@ class EquationsOfMotion:
         return np.array(derivative)
 
 
+_last_equations: tuple[Configuration, Controls, EquationsOfMotion] | None = None
+"""The equations :func:`accelerations` built last: setting them up costs several evaluations of them, and
+outputs and root loads ask again and again for the same configuration and controls."""
+
+
 def accelerations(config: Configuration, controls: Controls, state: MotionState) -> Vector5:
     """Generalised accelerations at ``state`` under ``controls``; held coordinates get 0."""
-    return EquationsOfMotion(config, controls, state.z).accelerations(state.coordinates, state.rates)
+    global _last_equations
+    last = _last_equations
+    if last is None or last[0] is not config or last[1] != controls:
+        # held_z only matters to __call__ (the integrator vector); accelerations take z from the coordinates.
+        last = _last_equations = (config, controls, EquationsOfMotion(config, controls, state.z))
+    return last[2].accelerations(state.coordinates, state.rates)
 
 
 def velocity_mass_matrix(config: Configuration, coordinates: Vector5) -> FloatArray:
@@ -285,10 +295,11 @@ def potential_energy(config: Configuration, state: MotionState) -> float:
     r, _, psi, z, beta = state.coordinates
     offsets = mass.gravity_positions - z
     distances = np.sqrt(r * r + offsets * offsets + 2.0 * r * offsets * math.cos(psi))
-    rigger = mass.outrigger_gravity_offsets
-    rigger_distances = np.sqrt(r * r + rigger * rigger + 2.0 * r * rigger * math.cos(beta))
     energy = config.model.facility.mass / r + float(np.sum(mass.gravity_masses / distances))
-    energy += float(np.sum(mass.outrigger_gravity_masses / rigger_distances))
+    rigger = mass.outrigger_gravity_offsets
+    if rigger.size:
+        rigger_distances = np.sqrt(r * r + rigger * rigger + 2.0 * r * rigger * math.cos(beta))
+        energy += float(np.sum(mass.outrigger_gravity_masses / rigger_distances))
     return -mu * energy
 
 

@@ -37,29 +37,46 @@ def end_material_coordinate(config: Configuration, end: int) -> float:
     return config.half_length if end == 1 else -config.half_length
 
 
+# Each vector is built from floats in one np.array call: arithmetic on 2-element arrays costs a
+# microsecond an operation, far more than the arithmetic.
 def facility_position(state: MotionState) -> FloatArray:
     """m, ``R e_r``."""
-    return state.r * _unit(state.theta)
+    return np.array([state.r * math.cos(state.theta), state.r * math.sin(state.theta)])
+
+
+def _facility_velocity(state: MotionState) -> tuple[float, float]:
+    cos_theta, sin_theta = math.cos(state.theta), math.sin(state.theta)
+    transverse = state.r * state.theta_dot
+    return state.r_dot * cos_theta - transverse * sin_theta, state.r_dot * sin_theta + transverse * cos_theta
 
 
 def facility_velocity(state: MotionState) -> FloatArray:
     """m/s, ``R' e_r + R theta' e_theta``."""
-    return state.r_dot * _unit(state.theta) + state.r * state.theta_dot * _perp(state.theta)
+    return np.array(_facility_velocity(state))
+
+
+def _along_tether(state: MotionState, arm: float, arm_rate: float) -> tuple[FloatArray, FloatArray]:
+    """Position and velocity of the point ``arm`` from the facility along ``e``, moving out at ``arm_rate``."""
+    phi = state.theta + state.psi
+    cos_phi, sin_phi = math.cos(phi), math.sin(phi)
+    cos_theta, sin_theta = math.cos(state.theta), math.sin(state.theta)
+    facility_vx, facility_vy = _facility_velocity(state)
+    swing = arm * state.spin_rate
+    position = np.array([state.r * cos_theta + arm * cos_phi, state.r * sin_theta + arm * sin_phi])
+    velocity = np.array(
+        [facility_vx + arm_rate * cos_phi - swing * sin_phi, facility_vy + arm_rate * sin_phi + swing * cos_phi]
+    )
+    return position, velocity
 
 
 def material_point_position(state: MotionState, material_coordinate: float) -> FloatArray:
     """m, position of the tether material at ``u``: ``P_f + (u - z) e``."""
-    return facility_position(state) + (material_coordinate - state.z) * _unit(state.theta + state.psi)
+    return _along_tether(state, material_coordinate - state.z, -state.z_dot)[0]
 
 
 def material_point_velocity(state: MotionState, material_coordinate: float) -> FloatArray:
     """m/s, ``V_f - z' e + (u - z) phi' e_perp``."""
-    phi = state.theta + state.psi
-    return (
-        facility_velocity(state)
-        - state.z_dot * _unit(phi)
-        + (material_coordinate - state.z) * state.spin_rate * _perp(phi)
-    )
+    return _along_tether(state, material_coordinate - state.z, -state.z_dot)[1]
 
 
 def end_position(config: Configuration, state: MotionState, end: int) -> FloatArray:
@@ -72,22 +89,30 @@ def end_velocity(config: Configuration, state: MotionState, end: int) -> FloatAr
     return material_point_velocity(state, end_material_coordinate(config, end))
 
 
+def end_position_and_velocity(config: Configuration, state: MotionState, end: int) -> tuple[FloatArray, FloatArray]:
+    """:func:`end_position` and :func:`end_velocity` together."""
+    return _along_tether(state, end_material_coordinate(config, end) - state.z, -state.z_dot)
+
+
 def com_offset(config: Configuration, z: float) -> float:
     """m, centre of mass position along the tether from the facility, ``S1 / M_total``."""
     return config.mass.first_moment_about_facility(z) / config.total_mass
 
 
+def com_position_and_velocity(config: Configuration, state: MotionState) -> tuple[FloatArray, FloatArray]:
+    """:func:`com_position` and :func:`com_velocity` together."""
+    offset_rate = -config.mass.carried_mass * state.z_dot / config.total_mass  # S1' = -m_b z'
+    return _along_tether(state, com_offset(config, state.z), offset_rate)
+
+
 def com_position(config: Configuration, state: MotionState) -> FloatArray:
     """m, ``P_f + (S1 / M) e``."""
-    return facility_position(state) + com_offset(config, state.z) * _unit(state.theta + state.psi)
+    return com_position_and_velocity(config, state)[0]
 
 
 def com_velocity(config: Configuration, state: MotionState) -> FloatArray:
     """m/s, derivative of :func:`com_position` (``S1' = -m_b z'``)."""
-    phi = state.theta + state.psi
-    offset = com_offset(config, state.z)
-    offset_rate = -config.mass.carried_mass * state.z_dot / config.total_mass
-    return facility_velocity(state) + offset_rate * _unit(phi) + offset * state.spin_rate * _perp(phi)
+    return com_position_and_velocity(config, state)[1]
 
 
 def material_point_jacobian(state: MotionState, material_coordinate: float) -> FloatArray:

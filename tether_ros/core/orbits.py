@@ -51,24 +51,23 @@ class OrbitElements:
     """specific_energy >= 0."""
 
 
-def _cross(a: FloatArray, b: FloatArray) -> float:
-    return float(a[0] * b[1] - a[1] * b[0])
-
-
 def elements_from_state(mu: float, position: FloatArray, velocity: FloatArray, body: str = "") -> OrbitElements:
     """Osculating elements of a point mass at ``position`` [m] with ``velocity`` [m/s]."""
     require_positive("mu", mu, StateValueError)
-    radius = float(np.hypot(position[0], position[1]))
+    # Plain floats: a dozen numpy operations on 2-vectors cost more than the arithmetic itself.
+    x, y = float(position[0]), float(position[1])
+    vx, vy = float(velocity[0]), float(velocity[1])
+    radius = math.hypot(x, y)
     if not radius > 0.0:
         raise StateValueError("position", position, "must not be at Earth's centre")
-    speed_squared = float(velocity @ velocity)
-    radial = float(position @ velocity)
-    momentum = _cross(position, velocity)
+    speed_squared = vx * vx + vy * vy
+    radial = x * vx + y * vy
+    momentum = x * vy - y * vx
     energy = 0.5 * speed_squared - mu / radius
-    eccentricity_vector = ((speed_squared - mu / radius) * position - radial * velocity) / mu
-    eccentricity = float(np.hypot(eccentricity_vector[0], eccentricity_vector[1]))
+    radial_weight = speed_squared - mu / radius
+    eccentricity = math.hypot((radial_weight * x - radial * vx) / mu, (radial_weight * y - radial * vy) / mu)
     semi_latus = momentum * momentum / mu
-    position_angle = math.atan2(float(position[1]), float(position[0]))
+    position_angle = math.atan2(y, x)
     # e sin(nu) = h v_r / mu, e cos(nu) = h^2 / (mu r) - 1, with nu measured in the direction of motion.
     true_anomaly = math.atan2(abs(momentum) * radial / radius, semi_latus * mu / radius - mu)
     if eccentricity < CIRCULAR_ECCENTRICITY:

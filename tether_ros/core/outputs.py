@@ -15,10 +15,8 @@ from tether_ros.core.dynamics import accelerations, angular_momentum, kinetic_en
 from tether_ros.core.kinematics import (
     Vector3,
     com_offset,
-    com_position,
-    com_velocity,
-    end_position,
-    end_velocity,
+    com_position_and_velocity,
+    end_position_and_velocity,
     facility_position,
     facility_velocity,
     vector3,
@@ -83,8 +81,8 @@ def derived_outputs(config: Configuration, state: MotionState, controls: Control
     """Every derived output at ``state``; ``controls`` are those held over the step ending there."""
     mu = config.model.earth.mu
     facility_r, facility_v = facility_position(state), facility_velocity(state)
-    com_r, com_v = com_position(config, state), com_velocity(config, state)
-    ends = {end: (end_position(config, state, end), end_velocity(config, state, end)) for end in (1, 2)}
+    com_r, com_v = com_position_and_velocity(config, state)
+    ends = {end: end_position_and_velocity(config, state, end) for end in (1, 2)}
     accel = accelerations(config, controls, state)
     loads = {end: root_load(config, state, controls, end, accel) for end in (1, 2)}
     kinetic, potential = kinetic_energy(config, state), potential_energy(config, state)
