@@ -31,8 +31,9 @@ def scenario(name: str, **changes: object) -> Scenario:
 
 def test_a_cruise_samples_exactly_what_one_solve_ivp_call_over_the_span_gives() -> None:
     config, start, controls = cartmell_config(), s4_state(), Controls(motor_torque=5e6)
-    boundaries = np.arange(1, 61) * 100.0
-    cruise = Cruise(config, start, controls, SETTINGS, float(boundaries[-1]))
+    control_step = 100.0
+    boundaries = np.arange(1, 61) * control_step
+    cruise = Cruise(config, start, controls, SETTINGS, float(boundaries[-1]), max_step=control_step)
     layout = StateLayout.of(config)
     sampled = np.array([layout.pack(cruise.reach(float(t))) for t in boundaries])  # type: ignore[arg-type]
     reference = solve_ivp(
@@ -42,6 +43,7 @@ def test_a_cruise_samples_exactly_what_one_solve_ivp_call_over_the_span_gives() 
         method="DOP853",
         rtol=SETTINGS.rtol,
         atol=SETTINGS.atol,
+        max_step=control_step,
         dense_output=True,
     )
     expected = reference.sol(boundaries).T
@@ -103,3 +105,20 @@ def test_new_controls_or_a_pending_event_restart_the_solver_at_the_boundary() ->
     run.advance(Controls())  # the loss falls inside this step: advance() locates it
     assert run.event_count == 1
     assert run._cruise is None
+
+
+ENERGY_BALANCE = 1e-9
+"""physics.md 9.1: E - E0 - W_tau - W_Fz relative to |E0|, over a run without events after the start."""
+
+
+def test_a_cruise_keeps_the_energy_balance_of_a_spinning_capture_run() -> None:
+    # S9 after its capture at t = 0 spins with a 27 s period; unbounded DOP853 steps (22 s near t = 13,400 s)
+    # broke the balance by 2e-7, steps capped at the control step keep it.
+    run = Run(build_run(scenario("s9_capture_alpha_0.006", duration=14_000.0)))
+    balances = []
+    while run.status is RunStatus.RUNNING:
+        outputs = run.advance(Controls()).outputs
+        balances.append(outputs.total_energy - outputs.motor_work - outputs.axial_work)
+    assert run.event_count == 1
+    residual = np.abs(np.array(balances) - balances[0]) / abs(balances[0])
+    assert float(residual.max()) < ENERGY_BALANCE

@@ -8,6 +8,10 @@ tolerances) running over the whole run and takes each boundary state from the de
 step that spans it. A run with open-loop controls and no events is then integrated exactly as a single
 ``solve_ivp`` call over its duration, sampled at the boundaries, for a fraction of the cost per step.
 
+Natural steps are capped at the control step (``max_step``), as :func:`advance`'s are by construction:
+without the cap, DOP853 accepted a 22 s step in S9 (a spin period is 27 s) whose error estimate missed an
+energy error of 1e-7, where capped steps keep energy to 1e-12.
+
 A cruise does not locate roots: it gives up (:meth:`Cruise.reach` returns None) when a natural step reaching
 the boundary crosses an axial end stop, and :class:`tether_ros.core.run.Run` integrates that control step
 with :func:`advance`, which finds the contact instant. Runs with root triggers pending use :func:`advance`.
@@ -15,6 +19,7 @@ with :func:`advance`, which finds the contact instant. Runs with root triggers p
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
@@ -41,7 +46,10 @@ Z_INDEX = 3
 
 
 class Cruise:
-    """A solver from ``state`` to ``t_bound`` with ``controls`` held, sampled at increasing boundary times."""
+    """A solver from ``state`` to ``t_bound`` with ``controls`` held, sampled at increasing boundary times.
+
+    ``max_step`` (s) bounds the solver's steps on top of ``settings.max_step``.
+    """
 
     def __init__(
         self,
@@ -50,6 +58,7 @@ class Cruise:
         controls: Controls,
         settings: IntegratorSettings,
         t_bound: float,
+        max_step: float = math.inf,
     ) -> None:
         check_controls(config, state, controls)
         self.configuration = config
@@ -65,7 +74,7 @@ class Cruise:
             t_bound,
             rtol=settings.rtol,
             atol=settings.atol,
-            max_step=settings.max_step,
+            max_step=min(settings.max_step, max_step),
         )
         self._dense: Callable[[float], FloatArray] | None = None
 

@@ -197,8 +197,9 @@ class Run:
             self._cruise = None
             return 0, None
         if cruise is None or cruise.controls != controls or cruise.configuration is not self.configuration:
+            end_s = self.step_end_ns(self.step_count) / 1e9
             cruise = Cruise(
-                self.configuration, self.state, controls, self.setup.integrator, self.step_end_ns(self.step_count) / 1e9
+                self.configuration, self.state, controls, self.setup.integrator, end_s, self.setup.scenario.control_step
             )
         before = cruise.nfev
         state = cruise.reach(target_s)
