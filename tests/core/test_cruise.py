@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 import pytest
@@ -122,3 +123,29 @@ def test_a_cruise_keeps_the_energy_balance_of_a_spinning_capture_run() -> None:
     assert run.event_count == 1
     residual = np.abs(np.array(balances) - balances[0]) / abs(balances[0])
     assert float(residual.max()) < ENERGY_BALANCE
+
+
+TRIGGER_AGREEMENT_S = 1e-5
+"""s; a root located after a cruise hands over, against fresh steps (both exact to the integration)."""
+
+
+@pytest.mark.parametrize("trigger", ["perigee", "end1_up"])
+def test_a_run_cruising_with_a_pending_trigger_hands_over_and_finds_the_same_instant(
+    trigger: Literal["perigee", "end1_up"],
+) -> None:
+    # The perigee comes after about 7,860 s; the alignment is armed at 3,000 s.
+    release = Event(id="throw", kind="release", end=1, trigger=trigger, time=3000.0, mass=200.0)
+    setup = build_run(scenario("s7_capture_ideal", duration=9000.0, control_step=50.0, events=[release]))
+
+    def run_to_release(cruise: bool) -> tuple[float, int]:
+        run = Run(setup, cruise=cruise)
+        while not run.event_count:
+            (event,) = run.advance(Controls()).events or (None,)
+        assert event is not None
+        return event.time, run.nfev
+
+    cruised_time, cruised_nfev = run_to_release(True)
+    fresh_time, fresh_nfev = run_to_release(False)
+    assert cruised_time == pytest.approx(fresh_time, abs=TRIGGER_AGREEMENT_S)
+    # Handing over at every step would cost more than fresh steps: fewer evaluations mean it cruised.
+    assert cruised_nfev < fresh_nfev

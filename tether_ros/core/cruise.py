@@ -12,15 +12,16 @@ Natural steps are capped at the control step (``max_step``), as :func:`advance`'
 without the cap, DOP853 accepted a 22 s step in S9 (a spin period is 27 s) whose error estimate missed an
 energy error of 1e-7, where capped steps keep energy to 1e-12.
 
-A cruise does not locate roots: it gives up (:meth:`Cruise.reach` returns None) when a natural step reaching
-the boundary crosses an axial end stop, and :class:`tether_ros.core.run.Run` integrates that control step
-with :func:`advance`, which finds the contact instant. Runs with root triggers pending use :func:`advance`.
+A cruise does not locate roots: it watches the axial end stops and the pending root triggers at the end
+of each of its steps, and gives up (:meth:`Cruise.reach` returns None) when a step reaching the boundary
+changes the sign of one (with solve_ivp's test for terminal events), or arms a trigger inside it. The
+run then integrates that control step with :func:`advance`, which finds the instant.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
 
@@ -30,6 +31,7 @@ from tether_ros.core.integrator import IntegratorSettings, check_controls
 from tether_ros.core.model import Configuration
 from tether_ros.core.state import Controls, MotionState, StateLayout
 from tether_ros.core.tether import FloatArray
+from tether_ros.core.triggers import RootTrigger, arming_time, trigger_condition
 
 SOLVERS: dict[str, type[OdeSolver]] = {
     "DOP853": DOP853,
@@ -59,12 +61,17 @@ class Cruise:
         settings: IntegratorSettings,
         t_bound: float,
         max_step: float = math.inf,
+        triggers: Sequence[RootTrigger] = (),
     ) -> None:
         check_controls(config, state, controls)
         self.configuration = config
         self.controls = controls
+        self.triggers = tuple(triggers)
         self._layout = StateLayout.of(config)
         self._held = state
+        self._watches = [(arming_time(trigger), *trigger_condition(trigger, config)) for trigger in self.triggers]
+        self._values = [condition(state) for _, condition, _ in self._watches]
+        """Each trigger's condition at the solver's present time."""
         # A facility at a stop and moving out crosses it in the first step, so that case hands over too.
         self._z_max = config.model.limits.z_max if config.model.axial_drive else None
         self._solver = SOLVERS[settings.method](
@@ -91,12 +98,15 @@ class Cruise:
         """
         solver = self._solver
         while solver.t < end:
+            t_before = float(solver.t)
             z_before = float(solver.y[Z_INDEX]) if self._z_max is not None else 0.0
             message = solver.step()
             if solver.status == "failed":
                 raise IntegrationFailedError(str(message), float(solver.t))
             self._dense = None
             if self._z_max is not None and _crosses_stop(z_before, float(solver.y[Z_INDEX]), self._z_max):
+                return None
+            if self._watches and self._fires(t_before, float(solver.t), solver.y):
                 return None
         if solver.t == end:
             vector: FloatArray = solver.y
@@ -106,13 +116,29 @@ class Cruise:
             vector = self._dense(end)
         return self._layout.unpack(end, vector, self._held)
 
+    def _fires(self, t_before: float, t_after: float, vector: FloatArray) -> bool:
+        """A trigger armed inside the step ``[t_before, t_after]``, or armed and changing sign over it."""
+        state = self._layout.unpack(t_after, vector, self._held)
+        fires = False
+        for index, (armed_at, condition, direction) in enumerate(self._watches):
+            before, after = self._values[index], condition(state)
+            self._values[index] = after
+            if armed_at > t_after:
+                continue
+            fires = fires or armed_at > t_before or _sign_change(before, after, direction)
+        return fires
+
+
+def _sign_change(before: float, after: float, direction: int) -> bool:
+    """solve_ivp's test for a terminal event over a step: zero counts, ``direction`` 0 means either way."""
+    rising = before <= 0.0 <= after
+    falling = before >= 0.0 >= after
+    return (rising and direction >= 0) or (falling and direction <= 0)
+
 
 def _crosses_stop(z_before: float, z_after: float, z_max: float) -> bool:
     """A step from ``z_before`` to ``z_after`` reaches ``+z_max`` going up or ``-z_max`` going down.
 
-    The same test as solve_ivp's terminal events (a sign change of ``z - z_max`` upwards, ``z + z_max``
-    downwards, zero included), so the cruise hands over exactly where :func:`advance` would stop.
+    The test of solve_ivp's terminal events, so the cruise hands over exactly where :func:`advance` stops.
     """
-    upper = z_before - z_max <= 0.0 <= z_after - z_max
-    lower = z_before + z_max >= 0.0 >= z_after + z_max
-    return upper or lower
+    return _sign_change(z_before - z_max, z_after - z_max, 1) or _sign_change(z_before + z_max, z_after + z_max, -1)

@@ -186,21 +186,27 @@ class Run:
     def _cruise_to(self, target_s: float, controls: Controls) -> tuple[int, MotionState | None]:
         """RHS evaluations spent and the state at ``target_s`` from the cruise (None: use :func:`advance`).
 
-        The cruise (module :mod:`tether_ros.core.cruise`) goes on while the controls and the configuration
-        are those it was started with and no trigger can fire before ``target_s``; otherwise it is dropped.
+        The cruise (module :mod:`tether_ros.core.cruise`) goes on while the controls, the configuration and
+        the pending root triggers are those it was started with and no time trigger falls before
+        ``target_s``; otherwise a new one starts here, or :func:`advance` takes the step.
         """
-        quiet = self.cruise and all(
-            isinstance(group.trigger, TimeTrigger) and group.trigger.time > target_s for group in self.pending
-        )
-        cruise = self._cruise
-        if not quiet:
+        timed = [group.trigger for group in self.pending if isinstance(group.trigger, TimeTrigger)]
+        if not self.cruise or any(trigger.time <= target_s for trigger in timed):
             self._cruise = None
             return 0, None
-        if cruise is None or cruise.controls != controls or cruise.configuration is not self.configuration:
+        roots = tuple(group.trigger for group in self.pending if not isinstance(group.trigger, TimeTrigger))
+        cruise = self._cruise
+        if (
+            cruise is None
+            or cruise.controls != controls
+            or cruise.configuration is not self.configuration
+            or cruise.triggers != roots
+        ):
             end_s = self.step_end_ns(self.step_count) / 1e9
+            control_step = self.setup.scenario.control_step
             cruise = Cruise(
-                self.configuration, self.state, controls, self.setup.integrator, end_s, self.setup.scenario.control_step
-            )
+                self.configuration, self.state, controls, self.setup.integrator, end_s, control_step, roots
+            )  # fmt: skip
         before = cruise.nfev
         state = cruise.reach(target_s)
         self._cruise = None if state is None else cruise
