@@ -9,7 +9,14 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from tether_ros import cdr, topics
 
-from tests.ros.message_samples import flatten, message_class, message_type_names, same_value, sample_message
+from tests.ros.message_samples import (
+    REPOSITORY_ROOT,
+    flatten,
+    message_class,
+    message_type_names,
+    same_value,
+    sample_message,
+)
 
 FLAT_TYPES = message_type_names()
 """Every tether_msgs type is flat (primitives, nested messages and unbounded strings)."""
@@ -88,3 +95,47 @@ def test_big_endian_bytes_are_refused() -> None:
 def test_a_type_with_a_sequence_has_no_codec() -> None:
     with pytest.raises(cdr.NotFlatError, match="markers"):
         cdr.codec(topics.MARKERS.type_name)
+
+
+def round_trip(message: Any) -> Any:
+    """The message as it arrives: float32 fields rounded as CDR carries them."""
+    return deserialize_message(serialize_message(message), type(message))
+
+
+def test_the_general_encoder_writes_the_markers_rclpy_would() -> None:
+    from visualization_msgs.msg import MarkerArray
+
+    from tether_ros import convert
+    from tether_ros.core.build import build_run
+    from tether_ros.core.run import Run
+    from tether_ros.core.scenario import load_scenario
+
+    run = Run(build_run(load_scenario(REPOSITORY_ROOT / "scenarios" / "demo.yaml")))
+    fields = convert.marker_fields(run.outputs(), 5_000_000_000)
+    expected = round_trip(convert.fill_rclpy(MarkerArray(), fields))
+    assert deserialize_message(cdr.encode_message(topics.MARKERS.type_name, fields), MarkerArray) == expected
+    assert len(expected.markers) == 5
+
+
+def test_the_general_encoder_writes_fixed_arrays_and_byte_sequences() -> None:
+    from geometry_msgs.msg import PoseWithCovariance
+    from sensor_msgs.msg import CompressedImage
+
+    covariance = [float(i) + 0.5 for i in range(36)]
+    pose = deserialize_message(
+        cdr.encode_message(
+            "geometry_msgs/msg/PoseWithCovariance", {"pose": {"position": {"x": 1.5}}, "covariance": covariance}
+        ),
+        PoseWithCovariance,
+    )
+    assert (pose.pose.position.x, list(pose.covariance)) == (1.5, covariance)
+    image = deserialize_message(
+        cdr.encode_message("sensor_msgs/msg/CompressedImage", {"format": "png", "data": b"\x01\x02\x03"}),
+        CompressedImage,
+    )
+    assert (image.format, bytes(image.data)) == ("png", b"\x01\x02\x03")
+
+
+def test_an_array_of_the_wrong_length_is_refused_naming_the_field() -> None:
+    with pytest.raises(ValueError, match="PoseWithCovariance.covariance: 3 elements for an array of 36"):
+        cdr.encode_message("geometry_msgs/msg/PoseWithCovariance", {"covariance": [0.0, 1.0, 2.0]})

@@ -8,9 +8,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from tether_ros.bags.types import deserialize, project_typestore, serialize
+from tether_ros import cdr
+from tether_ros.bags.types import deserialize, project_typestore
 from tether_ros.convert import (
-    build_rosbags,
     command_fields,
     header_fields,
     marker_fields,
@@ -61,9 +61,11 @@ def test_stamps_split_simulation_time_into_seconds_and_nanoseconds() -> None:
         ("visualization_msgs/msg/MarkerArray", lambda o: marker_fields(o, time_to_ns(60.0))),
     ],
 )
-def test_a_message_survives_cdr_with_every_value_intact(outputs: TetherOutputs, type_name: str, make: Any) -> None:
+def test_a_message_packed_by_cdr_reads_back_in_rosbags_with_every_value_intact(
+    outputs: TetherOutputs, type_name: str, make: Any
+) -> None:
     fields = make(outputs)
-    decoded = deserialize(serialize(build_rosbags(type_name, fields), type_name), type_name)
+    decoded = deserialize(cdr.encode_message(type_name, fields), type_name)  # written by cdr, read by rosbags
     _assert_matches(decoded, fields)
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Mapping
-from functools import cache
+from functools import cache, lru_cache
 from typing import Any
 
 from rosbags.interfaces import Nodetype
@@ -167,6 +167,68 @@ class FlatCodec:
             (size,) = struct.unpack_from("<I", data, offset)
             lengths = (*lengths, size - 1)
         return lengths
+
+
+def encode_message(type_name: str, fields: Mapping[str, Any] | None) -> bytes:
+    """CDR bytes of any message type from nested fields, sequences and arrays as lists (bytes for uint8).
+
+    The general path, for types :class:`FlatCodec` refuses (``MarkerArray``): it walks the fields at every
+    call, so it is several times slower than a codec, and still several times faster than an rclpy or
+    rosbags message object. A missing field is zero, false or empty (the typestore has no .msg defaults).
+    """
+    codes: list[str] = ["<4s"]
+    values: list[Any] = [ENCAPSULATION]
+    _put_message(type_name, fields, codes, values, 0)
+    return _compiled("".join(codes)).pack(*values)
+
+
+@lru_cache(maxsize=64)
+def _compiled(format_string: str) -> struct.Struct:
+    return struct.Struct(format_string)
+
+
+def _put_message(
+    type_name: str, fields: Mapping[str, Any] | None, codes: list[str], values: list[Any], offset: int
+) -> int:
+    for name, (node_type, field_detail) in project_typestore().fielddefs[type_name][1]:
+        detail: Any = field_detail  # a type name, (type, bound), or ((node type, detail), length)
+        value = None if fields is None else fields.get(name)
+        if node_type == Nodetype.NAME:
+            offset = _put_message(detail, value, codes, values, offset)
+        elif node_type == Nodetype.BASE:
+            offset = _put_leaf(detail[0], value, codes, values, offset)
+        else:
+            (element_node, element_detail), length = detail
+            items = list(value) if value is not None else []
+            if node_type == Nodetype.SEQUENCE:
+                offset = _put_leaf("uint32", len(items), codes, values, offset)
+            elif len(items) not in (0, length):
+                raise ValueError(f"{type_name}.{name}: {len(items)} elements for an array of {length}")
+            else:
+                items = items or [None] * length
+            for item in items:
+                if element_node == Nodetype.NAME:
+                    offset = _put_message(element_detail, item, codes, values, offset)
+                else:
+                    offset = _put_leaf(element_detail[0], item, codes, values, offset)
+    return offset
+
+
+def _put_leaf(kind: str, value: Any, codes: list[str], values: list[Any], offset: int) -> int:
+    if kind == STRING:
+        text = (value or "").encode()
+        pad = -offset % 4
+        codes.append("x" * pad + f"I{len(text) + 1}s")
+        values += (len(text) + 1, text)
+        return offset + pad + 4 + len(text) + 1
+    code = PRIMITIVES.get(kind)
+    if code is None:
+        raise TypeError(f"CDR encoding of {kind!r} fields is not supported")
+    size = struct.calcsize(code)
+    pad = -offset % size
+    codes.append("x" * pad + code)
+    values.append(_DEFAULTS.get(code, 0) if value is None else value)
+    return offset + pad + size
 
 
 @cache

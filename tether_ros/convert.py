@@ -1,9 +1,10 @@
 """Conversions between core objects and tether_msgs messages (layer 2 of the architecture).
 
-A message is described once, as a nested mapping of field values built from core objects. The dynamics
-node fills an rclpy message from it (:func:`fill_rclpy`); the headless runner builds the rosbags message
-(:func:`build_rosbags`). Both therefore carry the same values, and a headless bag decodes to the same state
-messages as one recorded through DDS. Nothing here imports rclpy at module level.
+A message is described once, as a nested mapping of field values built from core objects.
+:mod:`tether_ros.cdr` packs it into CDR bytes, which the dynamics and controller nodes publish and the
+headless runner writes, so a headless bag holds the same bytes as one recorded through DDS;
+:func:`fill_rclpy` fills an rclpy message object from it for the other nodes. Nothing here imports rclpy
+at module level.
 """
 
 from __future__ import annotations
@@ -172,24 +173,6 @@ def fill_rclpy(message: Any, fields: Mapping[str, Any]) -> Any:
         else:
             setattr(message, name, value)
     return message
-
-
-def build_rosbags(type_name: str, fields: Mapping[str, Any]) -> Any:
-    """The rosbags message object of ``type_name`` with ``fields`` (defaults for the rest)."""
-    from tether_ros.bags.types import new_message, project_typestore
-
-    field_types: dict[str, Any] = dict(project_typestore().fielddefs[type_name][1])
-    values: Fields = {}
-    for name, value in fields.items():
-        detail: Any = field_types.get(name, (None, None))[1]
-        if isinstance(value, Mapping):
-            values[name] = build_rosbags(detail, value)
-        elif isinstance(value, list) and value and isinstance(value[0], Mapping):
-            (_, element_type), _ = detail
-            values[name] = [build_rosbags(element_type, item) for item in value]
-        else:
-            values[name] = value
-    return new_message(type_name, **values)
 
 
 EVENT_KINDS = ("capture", "loss", "release")

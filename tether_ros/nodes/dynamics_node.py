@@ -13,7 +13,6 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from operator import itemgetter
-from typing import Any
 
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
@@ -105,11 +104,9 @@ class DynamicsNode(Node):
             for topic in topics.ALL_TOPICS
             if topic.name in self.message_types
         }
-        # Flat messages go out as CDR bytes packed by tether_ros.cdr, the rest through rclpy message objects.
-        self.encoders: dict[str, Callable[[convert.Fields], Any]] = {
-            topic.name: _encoder(topic.type_name, self.message_types[topic.name])
-            for topic in topics.ALL_TOPICS
-            if topic.name in self.message_types
+        # Messages go out as CDR bytes packed by tether_ros.cdr: no rclpy message object on the way.
+        self.encoders: dict[str, Callable[[convert.Fields], bytes]] = {
+            topic.name: _encoder(topic.type_name) for topic in topics.ALL_TOPICS if topic.name in self.message_types
         }
         self.create_subscription(
             TetherCommand, topics.COMMAND.name, self.on_command, to_rclpy(topics.COMMAND.qos), raw=True
@@ -224,12 +221,12 @@ class DynamicsNode(Node):
         self.exit_code = EXIT_OK if status is RunStatus.COMPLETED else EXIT_FAILED
 
 
-def _encoder(type_name: str, message_type: Any) -> Callable[[convert.Fields], Any]:
-    """CDR bytes from :mod:`tether_ros.cdr` for a flat type, else a filled rclpy message."""
+def _encoder(type_name: str) -> Callable[[convert.Fields], bytes]:
+    """CDR bytes from :mod:`tether_ros.cdr`: a compiled codec for a flat type, the general encoder else."""
     try:
         return cdr.codec(type_name).encode
     except cdr.NotFlatError:
-        return lambda fields: convert.fill_rclpy(message_type(), fields)
+        return lambda fields: cdr.encode_message(type_name, fields)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -16,7 +16,6 @@ from typing import Any
 from tether_ros import cdr, convert, topics
 from tether_ros.bags.errors import BagExistsError
 from tether_ros.bags.metadata import SCENARIO_KEY, SCENARIO_NAME_KEY
-from tether_ros.bags.types import serialize
 from tether_ros.bags.writer import BagWriter, WriterOptions
 from tether_ros.convert import EVENT_KINDS
 from tether_ros.core.build import build_run
@@ -70,8 +69,8 @@ def recorded_topics(scenario: Scenario) -> tuple[topics.Topic, ...]:
 class _Recorder:
     """Serialises message fields and writes them, skipping topics the scenario leaves out.
 
-    Flat types are packed by :mod:`tether_ros.cdr`, as the dynamics and controller nodes publish them (the
-    same bytes); the others (markers) go through rosbags.
+    Messages are packed by :mod:`tether_ros.cdr`, as the dynamics and controller nodes publish them: the
+    same bytes.
     """
 
     def __init__(self, bag: BagWriter, scenario: Scenario) -> None:
@@ -93,7 +92,7 @@ def _encoder(type_name: str) -> Callable[[dict[str, Any]], bytes]:
     try:
         return cdr.codec(type_name).encode
     except cdr.NotFlatError:
-        return lambda fields: serialize(convert.build_rosbags(type_name, fields), type_name)
+        return lambda fields: cdr.encode_message(type_name, fields)
 
 
 def run_headless(scenario: Scenario, output: Path | str, progress: Progress | None = None) -> RunSummary:
