@@ -10,6 +10,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from tether_ros.core.build import build_run
+from tether_ros.core.control import Controller
 from tether_ros.core.cruise import Cruise
 from tether_ros.core.dynamics import EquationsOfMotion
 from tether_ros.core.integrator import IntegratorSettings, StepStatus, advance
@@ -149,3 +150,21 @@ def test_a_run_cruising_with_a_pending_trigger_hands_over_and_finds_the_same_ins
     assert cruised_time == pytest.approx(fresh_time, abs=TRIGGER_AGREEMENT_S)
     # Handing over at every step would cost more than fresh steps: fewer evaluations mean it cruised.
     assert cruised_nfev < fresh_nfev
+
+
+def test_a_feedback_run_starts_each_new_solver_from_the_last_step_size() -> None:
+    # S6's axial reset changes the command at every step: each step starts a solver, from the last step
+    # size instead of scipy's initial guess; fresh solve_ivp steps cost about 3.7 times as many evaluations.
+    def evaluations(cruise: bool) -> tuple[int, float]:
+        run = Run(build_run(scenario("s6_loss_circular_50", duration=600.0)), cruise=cruise)
+        controller = Controller(run.setup.controller)
+        while run.status is RunStatus.RUNNING:
+            command = controller.command(run.control_inputs(), run.setup.scenario.control_step)
+            for event in run.advance(Controls(command.motor_torque, command.axial_force)).events:
+                controller.on_event(event.kind.name.lower())
+        return run.nfev, run.state.z
+
+    cruised, cruised_z = evaluations(True)
+    fresh, fresh_z = evaluations(False)
+    assert cruised < 0.5 * fresh
+    assert cruised_z == pytest.approx(fresh_z, abs=1e-6)

@@ -62,6 +62,7 @@ class Cruise:
         t_bound: float,
         max_step: float = math.inf,
         triggers: Sequence[RootTrigger] = (),
+        first_step: float | None = None,
     ) -> None:
         check_controls(config, state, controls)
         self.configuration = config
@@ -82,8 +83,15 @@ class Cruise:
             rtol=settings.rtol,
             atol=settings.atol,
             max_step=min(settings.max_step, max_step),
+            first_step=first_step,
         )
         self._dense: Callable[[float], FloatArray] | None = None
+
+    @property
+    def step_size(self) -> float | None:
+        """s, the size of the solver's last step (None before the first)."""
+        size = self._solver.step_size
+        return None if size is None else float(size)
 
     @property
     def nfev(self) -> int:

@@ -204,8 +204,12 @@ class Run:
         ):
             end_s = self.step_end_ns(self.step_count) / 1e9
             control_step = self.setup.scenario.control_step
+            # A new command changes the forces a little: the last step size is a better start than the
+            # solver's own guess, which costs two evaluations and usually starts far too small.
+            last_step = None if cruise is None else cruise.step_size
+            first_step = None if last_step is None else min(last_step, end_s - self.state.time)
             cruise = Cruise(
-                self.configuration, self.state, controls, self.setup.integrator, end_s, control_step, roots
+                self.configuration, self.state, controls, self.setup.integrator, end_s, control_step, roots, first_step
             )  # fmt: skip
         before = cruise.nfev
         state = cruise.reach(target_s)
