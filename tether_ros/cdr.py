@@ -13,7 +13,7 @@ tests check each codec byte for byte against rclpy's ``serialize_message`` and `
 from __future__ import annotations
 
 import struct
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from functools import cache, lru_cache
 from typing import Any
 
@@ -74,20 +74,28 @@ def _leaves(type_name: str, prefix: tuple[str, ...] = ()) -> list[Leaf]:
     return leaves
 
 
+def _piece(code: str, offset: int, string_length: int = 0) -> tuple[str, int]:
+    """The struct format of one field at payload ``offset``, padding first, and the offset after it.
+
+    ``code`` is a struct code, or ``string`` (``string_length`` bytes, NUL excluded: a uint32 length
+    aligned to 4, then the bytes and their NUL).
+    """
+    if code == STRING:
+        pad = -offset % 4
+        return "x" * pad + f"I{string_length + 1}s", offset + pad + 4 + string_length + 1
+    size = struct.calcsize(code)
+    pad = -offset % size
+    return "x" * pad + code, offset + pad + size
+
+
 def _format(codes: list[str], string_lengths: tuple[int, ...]) -> str:
     """struct format of the payload for strings of these byte lengths (NUL excluded)."""
     parts = ["<4s"]
     offset = 0
     lengths = iter(string_lengths)
     for code in codes:
-        if code == STRING:
-            size = next(lengths) + 1
-            parts.append("x" * (-offset % 4) + f"I{size}s")
-            offset += -offset % 4 + 4 + size
-        else:
-            size = struct.calcsize(code)
-            parts.append("x" * (-offset % size) + code)
-            offset += -offset % size + size
+        part, offset = _piece(code, offset, next(lengths) if code == STRING else 0)
+        parts.append(part)
     return "".join(parts)
 
 
@@ -217,21 +225,27 @@ def _put_message(
 def _put_leaf(kind: str, value: Any, codes: list[str], values: list[Any], offset: int) -> int:
     if kind == STRING:
         text = (value or "").encode()
-        pad = -offset % 4
-        codes.append("x" * pad + f"I{len(text) + 1}s")
+        part, offset = _piece(STRING, offset, len(text))
         values += (len(text) + 1, text)
-        return offset + pad + 4 + len(text) + 1
-    code = PRIMITIVES.get(kind)
-    if code is None:
-        raise TypeError(f"CDR encoding of {kind!r} fields is not supported")
-    size = struct.calcsize(code)
-    pad = -offset % size
-    codes.append("x" * pad + code)
-    values.append(_DEFAULTS.get(code, 0) if value is None else value)
-    return offset + pad + size
+    else:
+        code = PRIMITIVES.get(kind)
+        if code is None:
+            raise TypeError(f"CDR encoding of {kind!r} fields is not supported")
+        part, offset = _piece(code, offset)
+        values.append(_DEFAULTS.get(code, 0) if value is None else value)
+    codes.append(part)
+    return offset
 
 
 @cache
 def codec(type_name: str) -> FlatCodec:
     """The codec of ``pkg/msg/Type``, compiled once."""
     return FlatCodec(type_name)
+
+
+def encoder(type_name: str) -> Callable[[Mapping[str, Any]], bytes]:
+    """Fields to CDR bytes for ``pkg/msg/Type``: its compiled codec if it is flat, else :func:`encode_message`."""
+    try:
+        return codec(type_name).encode
+    except NotFlatError:
+        return lambda fields: encode_message(type_name, fields)

@@ -106,7 +106,7 @@ class DynamicsNode(Node):
         }
         # Messages go out as CDR bytes packed by tether_ros.cdr: no rclpy message object on the way.
         self.encoders: dict[str, Callable[[convert.Fields], bytes]] = {
-            topic.name: _encoder(topic.type_name) for topic in topics.ALL_TOPICS if topic.name in self.message_types
+            topic.name: cdr.encoder(topic.type_name) for topic in topics.ALL_TOPICS if topic.name in self.message_types
         }
         self.create_subscription(
             TetherCommand, topics.COMMAND.name, self.on_command, to_rclpy(topics.COMMAND.qos), raw=True
@@ -219,14 +219,6 @@ class DynamicsNode(Node):
             f"then {ack_wall:.3f} s for every subscriber to acknowledge the last messages"
         )
         self.exit_code = EXIT_OK if status is RunStatus.COMPLETED else EXIT_FAILED
-
-
-def _encoder(type_name: str) -> Callable[[convert.Fields], bytes]:
-    """CDR bytes from :mod:`tether_ros.cdr`: a compiled codec for a flat type, the general encoder else."""
-    try:
-        return cdr.codec(type_name).encode
-    except cdr.NotFlatError:
-        return lambda fields: cdr.encode_message(type_name, fields)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

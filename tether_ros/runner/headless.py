@@ -8,7 +8,6 @@ written (and ``/clock``), then the controller's command for step ``k + 1``, stam
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -76,7 +75,7 @@ class _Recorder:
     def __init__(self, bag: BagWriter, scenario: Scenario) -> None:
         self.bag = bag
         self.topics = {topic.name: topic for topic in recorded_topics(scenario)}
-        self.encoders = {topic.name: _encoder(topic.type_name) for topic in self.topics.values()}
+        self.encoders = {topic.name: cdr.encoder(topic.type_name) for topic in self.topics.values()}
         for topic in self.topics.values():
             bag.add_topic(topic.name, topic.type_name, [topic.qos])
 
@@ -86,13 +85,6 @@ class _Recorder:
         stamp = fields.get("header", {}).get("stamp")
         publish_ns = log_time_ns if stamp is None else stamp["sec"] * 1_000_000_000 + stamp["nanosec"]
         self.bag.write(topic.name, self.encoders[topic.name](fields), log_time_ns, publish_ns)
-
-
-def _encoder(type_name: str) -> Callable[[dict[str, Any]], bytes]:
-    try:
-        return cdr.codec(type_name).encode
-    except cdr.NotFlatError:
-        return lambda fields: cdr.encode_message(type_name, fields)
 
 
 def run_headless(scenario: Scenario, output: Path | str, progress: Progress | None = None) -> RunSummary:
