@@ -130,7 +130,8 @@ def material_point_jacobian(state: MotionState, material_coordinate: float) -> F
 
 def com_radial_rate(config: Configuration, state: MotionState) -> float:
     """m^2/s, ``r_com . v_com``: zero at a perigee or apogee of the centre of mass."""
-    return float(com_position(config, state) @ com_velocity(config, state))
+    position, velocity = com_position_and_velocity(config, state)
+    return float(position @ velocity)
 
 
 def linear_momentum(config: Configuration, state: MotionState) -> FloatArray:
