@@ -99,10 +99,10 @@ class Cruise:
         return int(self._solver.nfev)
 
     def reach(self, end: float) -> MotionState | None:
-        """The state at ``end`` (no earlier than the previous call's), or None if an end stop is crossed first.
+        """The state at ``end`` (no earlier than the previous call's), or None where :func:`advance` must take over.
 
-        None means the natural step reaching ``end`` crosses ``|z| = z_max`` (possibly after ``end``); the cruise
-        is then spent and the caller integrates from the previous boundary with :func:`advance`.
+        None means a solver step reaching ``end`` crosses ``|z| = z_max`` or fires a watched trigger (possibly
+        after ``end``); the cruise is then spent and the caller integrates from the previous boundary.
         """
         solver = self._solver
         while solver.t < end:

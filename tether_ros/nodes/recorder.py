@@ -7,8 +7,8 @@ started are recorded too), and the publishers' offered profiles are stored in th
 
 Times: log time is the receive time in simulation time, i.e. the latest ``/clock`` received, or the
 message's own stamp when that is later (``time_source: system`` uses the wall clock instead); publish
-time is the message's header stamp, or its log time when it has none. SIGINT and SIGTERM close the bag properly after
-taking what is already queued.
+time is the message's header stamp, or its log time when it has none. SIGINT and SIGTERM close the bag
+properly after taking what is already queued.
 
     ros2 run tether_ros recorder --ros-args -p output:=bags/run1 -p topics:="[/clock, /tether/state]"
 """
