@@ -10,20 +10,26 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from tether_ros.bags.errors import BagError
 from tether_ros.cli.errors import UsageError
 from tether_ros.core.errors import ModelParameterError, StateValueError
-from tether_ros.core.run import RunStatus
-from tether_ros.core.scenario import Scenario, ScenarioError, load_scenario
-from tether_ros.runner.headless import RunSummary, run_headless
 from tether_ros.runner.progress import Progress
+
+# The scenario schema (pydantic) and the runner (SciPy, NumPy) are imported where they are used,
+# so that every other `tether` call, `--help` included, starts without them.
+if TYPE_CHECKING:
+    from tether_ros.core.scenario import Scenario
+    from tether_ros.runner.headless import RunSummary
 
 EXIT_OK = 0
 EXIT_RUN_FAILED = 1
 
 
 def _load(path: Path) -> Scenario:
+    from tether_ros.core.scenario import ScenarioError, load_scenario
+
     try:
         return load_scenario(path)
     except ScenarioError as error:
@@ -31,6 +37,8 @@ def _load(path: Path) -> Scenario:
 
 
 def _report(summary: RunSummary) -> int:
+    from tether_ros.core.run import RunStatus
+
     print(
         f"{summary.bag_dir}: {summary.status.value} after {summary.steps} steps, "
         f"{summary.simulated_s:,.1f} s simulated in {summary.wall_s:,.2f} s "
@@ -51,6 +59,8 @@ def sim(args: argparse.Namespace) -> int:
     progress = Progress(scenario.duration, enabled=None if not args.quiet else False)
     try:
         if args.headless:
+            from tether_ros.runner.headless import run_headless
+
             return _report(run_headless(scenario, args.output, progress))
         from tether_ros.runner.processes import ExecutableNotFoundError, run_processes
 
