@@ -10,16 +10,17 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from tether_ros.bags.compare import Comparison, Tolerance, compare_bags
 from tether_ros.bags.errors import BagError
-from tether_ros.bags.export import FORMATS, export_bag
-from tether_ros.bags.plots import FIGURES, plot_bag, plot_comparison
-from tether_ros.bags.reader import BagReader
-from tether_ros.bags.repair import repair_bag
-from tether_ros.bags.summary import summarise
 from tether_ros.bags.topics import STATE
 from tether_ros.cli.errors import UsageError
+
+# Each verb imports the bag modules it uses: plots need matplotlib, export, compare and summary
+# pandas, and every `tether` call, `--help` included, builds this parser.
+if TYPE_CHECKING:
+    from tether_ros.bags.compare import Comparison
+    from tether_ros.bags.reader import BagReader
 
 EXIT_OK = 0
 EXIT_DIFFERENT = 1
@@ -50,6 +51,8 @@ def _qos_summary(reader: BagReader, topic: str) -> str:
 
 def info(args: argparse.Namespace) -> int:
     """Print files, time span, message counts per topic and the scenario of a bag."""
+    from tether_ros.bags.reader import BagReader
+
     reader = BagReader(args.bag)
     meta = reader.metadata
     print(f"bag:       {reader.path}")
@@ -76,6 +79,8 @@ def info(args: argparse.Namespace) -> int:
 
 def export(args: argparse.Namespace) -> int:
     """Write one CSV (and Parquet) file per topic."""
+    from tether_ros.bags.export import export_bag
+
     result = export_bag(args.bag, args.out_dir, topics=args.topics, formats=args.formats)
     for path in result.files:
         print(path)
@@ -84,6 +89,8 @@ def export(args: argparse.Namespace) -> int:
 
 def plot(args: argparse.Namespace) -> int:
     """Write the standard figures as PNG files."""
+    from tether_ros.bags.plots import plot_bag
+
     result = plot_bag(args.bag, args.out_dir, names=args.figures)
     for path in result.written:
         print(path)
@@ -110,22 +117,30 @@ def _print_comparison(comparison: Comparison) -> None:
 
 def compare(args: argparse.Namespace) -> int:
     """Compare fields of one topic of two bags; exit 1 when outside the tolerance."""
+    from tether_ros.bags.compare import Tolerance, compare_bags
+
     tolerance = Tolerance(absolute=args.atol, relative=args.rtol)
     comparison = compare_bags(args.bag_a, args.bag_b, topic=args.topic, fields=args.fields, tolerance=tolerance)
     _print_comparison(comparison)
     if args.plot:
+        from tether_ros.bags.plots import plot_comparison
+
         print(plot_comparison(dict(comparison.differences), comparison.time_s, Path(args.plot)))
     return EXIT_OK if comparison.passed else EXIT_DIFFERENT
 
 
 def summary(args: argparse.Namespace) -> int:
     """Print a run's events and the orbits of the bodies it released."""
+    from tether_ros.bags.summary import summarise
+
     print(summarise(args.bag))
     return EXIT_OK
 
 
 def repair(args: argparse.Namespace) -> int:
     """Rebuild the summary of truncated files and metadata.yaml; originals are kept."""
+    from tether_ros.bags.repair import repair_bag
+
     result = repair_bag(args.bag)
     for item in result.files:
         if item.repaired:
@@ -151,6 +166,29 @@ def _comma_list(text: str) -> list[str]:
     return [item.strip() for item in text.split(",") if item.strip()]
 
 
+class _Deferred:
+    """Text worked out only when it is printed: argparse fills an argument's `%(name)s` help
+    placeholders from the attributes of its action, with str()."""
+
+    def __init__(self, text: Callable[[], str]) -> None:
+        self._text = text
+
+    def __str__(self) -> str:
+        return self._text()
+
+
+def _export_formats() -> str:
+    from tether_ros.bags.export import FORMATS
+
+    return ", ".join(FORMATS)
+
+
+def _figure_names() -> str:
+    from tether_ros.bags.plots import FIGURES
+
+    return ", ".join(FIGURES)
+
+
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     bag = subparsers.add_parser("bag", help="inspect, export, plot, compare and repair recorded bags")
     verbs = bag.add_subparsers(title="bag verbs", dest="bag_verb", metavar="VERB")
@@ -164,14 +202,16 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("bag", type=Path, help="bag directory")
     parser.add_argument("out_dir", type=Path, help="output directory (created if missing)")
     parser.add_argument("--topics", type=_comma_list, help="comma-separated topics (default: all)")
-    parser.add_argument(
-        "--formats", type=_comma_list, help=f"comma-separated, of {', '.join(FORMATS)} (default: all available)"
+    action = parser.add_argument(
+        "--formats", type=_comma_list, help="comma-separated, of %(format_names)s (default: all available)"
     )
+    action.format_names = _Deferred(_export_formats)  # type: ignore[attr-defined]
 
     parser = _add(verbs, "plot", plot, "the standard figures as PNG files")
     parser.add_argument("bag", type=Path, help="bag directory")
     parser.add_argument("out_dir", type=Path, help="output directory (created if missing)")
-    parser.add_argument("--figures", type=_comma_list, help=f"comma-separated, of {', '.join(FIGURES)}")
+    action = parser.add_argument("--figures", type=_comma_list, help="comma-separated, of %(figure_names)s")
+    action.figure_names = _Deferred(_figure_names)  # type: ignore[attr-defined]
 
     parser = _add(verbs, "compare", compare, "field differences of one topic of two bags, pass or fail")
     parser.add_argument("bag_a", type=Path, help="first (reference) bag directory")
