@@ -6,7 +6,6 @@ import argparse
 from pathlib import Path
 
 from tether_ros.bags.errors import BagError
-from tether_ros.bags.reader import BagReader
 from tether_ros.cli.errors import UsageError
 
 
@@ -23,6 +22,9 @@ def _non_negative(text: str) -> float:
 
 def play(args: argparse.Namespace) -> int:
     """Publish the bag's messages with their recorded QoS, paced by their log times."""
+    # Imported where used (rosbags, NumPy), so that the other verbs and --help start without it.
+    from tether_ros.bags.reader import BagReader
+
     try:
         reader = BagReader(args.bag)
         for topic in [*(args.topics or ()), *(args.wait_for or ())]:
@@ -55,14 +57,41 @@ def play(args: argparse.Namespace) -> int:
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = subparsers.add_parser("play", help="republish a recorded bag and its /clock", description=play.__doc__)
     parser.add_argument("bag", type=Path, help="bag directory")
-    parser.add_argument("--rate", type=_non_negative, default=1.0, help="speed factor (0: as fast as possible)")
-    parser.add_argument("--start", type=_non_negative, default=0.0, help="start this many seconds into the bag")
-    parser.add_argument("--end", type=_non_negative, default=0.0, help="stop this many seconds into the bag")
+    parser.add_argument(
+        "--rate",
+        type=_non_negative,
+        default=1.0,
+        metavar="FACTOR",
+        help="speed factor, 0 for as fast as possible (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--start",
+        type=_non_negative,
+        default=0.0,
+        metavar="SECONDS",
+        help="start this many seconds into the bag (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--end",
+        type=_non_negative,
+        default=0.0,
+        metavar="SECONDS",
+        help="stop this many seconds into the bag, 0 for at its end (default: %(default)s)",
+    )
     parser.add_argument("--topics", type=_comma_list, help="comma-separated topics to play (default: all)")
     parser.add_argument("--loop", action="store_true", help="play again from --start when the end is reached")
     parser.add_argument("--no-clock", action="store_true", help="do not publish /clock when the bag has none")
     parser.add_argument(
-        "--wait-for", type=_comma_list, metavar="TOPICS", help="before playing, wait for a subscriber on each topic"
+        "--wait-for",
+        type=_comma_list,
+        metavar="TOPICS",
+        help="before playing, wait for a subscriber on each of these comma-separated topics (default: none)",
     )
-    parser.add_argument("--wait-timeout", type=_non_negative, default=10.0, help="longest wait for subscribers (s)")
+    parser.add_argument(
+        "--wait-timeout",
+        type=_non_negative,
+        default=10.0,
+        metavar="SECONDS",
+        help="longest wait for subscribers (default: %(default)s)",
+    )
     parser.set_defaults(verb=play)
