@@ -1,20 +1,21 @@
 """A topic of a bag as columns: one numpy array per (flattened) field, or a pandas DataFrame.
 
 Nested messages are flattened into dotted names (``com_position.x``, ``header.stamp.sec``);
-arrays and sequences stay one column of Python objects. Decoding uses rosbags with the bag's
+arrays and sequences stay one column of Python objects. A table is indexed like a DataFrame:
+``state["com_offset"]`` is ``state.column("com_offset")``. Decoding uses rosbags with the bag's
 own message definitions, so old bags keep their old layout.
 """
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from operator import attrgetter
 from pathlib import Path
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
-import pandas as pd
 from numpy.typing import NDArray
 from rosbags.interfaces import Nodetype
 from rosbags.typesys.store import Typestore
@@ -23,9 +24,15 @@ from .cdr_columns import decode_fixed_layout
 from .errors import UnknownFieldError
 from .reader import BagReader
 
+if TYPE_CHECKING:  # pandas costs a second to import; only to_frame needs it
+    import pandas as pd
+
 NANOSECONDS_PER_SECOND = 1_000_000_000
 STAMP_SEC = "header.stamp.sec"
 STAMP_NANOSEC = "header.stamp.nanosec"
+TIME_COLUMN = "time_s"
+"""The header stamp in seconds: the first column of :meth:`TopicTable.to_frame`, and ``table["time_s"]``."""
+CLOSE_MATCHES = 3
 
 _NUMERIC_DTYPES = {
     "bool": np.bool_,
@@ -72,6 +79,18 @@ def leaf_fields(type_name: str, store: Typestore, prefix: str = "") -> list[Leaf
     return leaves
 
 
+class MissingColumnError(UnknownFieldError, KeyError):
+    """A column is not in a table: a :class:`KeyError`, as pandas raises, that lists close matches."""
+
+    def __init__(self, owner: str, field: str, known: Sequence[str]) -> None:
+        super().__init__(owner, field)
+        close = difflib.get_close_matches(field, known, n=CLOSE_MATCHES)
+        self.hint = f"; did you mean {', '.join(repr(name) for name in close)}?" if close else ""
+
+    def __str__(self) -> str:  # KeyError would print the repr of the message, quotes and all
+        return f"{self.owner} has no field {self.field!r}{self.hint}"
+
+
 @dataclass(frozen=True)
 class TopicTable:
     """One topic as columns of equal length, in log-time order."""
@@ -85,10 +104,19 @@ class TopicTable:
         return len(self.log_time_ns)
 
     def column(self, name: str) -> NDArray[Any]:
+        """The column of a dotted field name; :class:`MissingColumnError` (a ``KeyError``) names close matches."""
         try:
             return self.columns[name]
         except KeyError:
-            raise UnknownFieldError(f"topic {self.topic!r} ({self.type_name})", name) from None
+            known = [*self.columns, TIME_COLUMN]
+            raise MissingColumnError(f"topic {self.topic!r} ({self.type_name})", name, known) from None
+
+    def __getitem__(self, name: str) -> NDArray[Any]:
+        """``table[name]`` as for a DataFrame: a field's column, or ``"time_s"``."""
+        return self.time_s if name == TIME_COLUMN else self.column(name)
+
+    def __contains__(self, name: object) -> bool:
+        return name == TIME_COLUMN or name in self.columns
 
     @property
     def stamp_ns(self) -> NDArray[np.int64]:
@@ -113,8 +141,10 @@ class TopicTable:
 
     def to_frame(self) -> pd.DataFrame:
         """A DataFrame indexed by log time (ns), one column per field, plus ``time_s``."""
+        import pandas as pd
+
         frame = pd.DataFrame(dict(self.columns), index=pd.Index(self.log_time_ns, name="log_time_ns"))
-        frame.insert(0, "time_s", self.time_s)
+        frame.insert(0, TIME_COLUMN, self.time_s)
         return frame
 
 
@@ -162,7 +192,7 @@ def read_topic(bag: BagReader | Path | str, topic: str, fields: Sequence[str] | 
         wanted = list(available) if fields is None else list(fields)
         for name in wanted:
             if name not in available:
-                raise UnknownFieldError(f"topic {topic!r} ({type_name})", name)
+                raise MissingColumnError(f"topic {topic!r} ({type_name})", name, list(available))
         if fields is not None:  # stamps are kept for matching and time axes
             wanted += [name for name in (STAMP_SEC, STAMP_NANOSEC) if name in available and name not in wanted]
         connections = [c for c in any_reader.connections if c.topic == topic]
