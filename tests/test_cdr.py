@@ -18,6 +18,10 @@ from tests.ros.message_samples import (
     sample_message,
 )
 
+# Tests of the tether_msgs types need their generated message classes, from the built workspace
+# (tests/conftest.py skips tests marked ros when they are not importable).
+needs_tether_msgs = pytest.mark.ros
+
 FLAT_TYPES = message_type_names()
 """Every tether_msgs type is flat (primitives, nested messages and unbounded strings)."""
 
@@ -40,6 +44,7 @@ def assert_same_leaves(actual: dict[str, object], expected: dict[str, object]) -
     assert different == [], {path: (actual[path], expected[path]) for path in different}
 
 
+@needs_tether_msgs
 @pytest.mark.parametrize("type_name", FLAT_TYPES)
 def test_rclpy_reads_every_field_the_codec_writes(type_name: str) -> None:
     sample = sample_message(type_name)
@@ -49,6 +54,7 @@ def test_rclpy_reads_every_field_the_codec_writes(type_name: str) -> None:
     assert_same_leaves(flatten(deserialize_message(data, message_class(type_name))), expected)
 
 
+@needs_tether_msgs
 @pytest.mark.parametrize("type_name", FLAT_TYPES)
 def test_the_codec_reads_every_field_rclpy_writes(type_name: str) -> None:
     sample = sample_message(type_name)
@@ -57,6 +63,7 @@ def test_the_codec_reads_every_field_rclpy_writes(type_name: str) -> None:
     assert_same_leaves(dict(zip(codec.paths, decoded, strict=True)), flatten(sample))
 
 
+@needs_tether_msgs
 def test_encoding_is_deterministic_with_zeroed_padding() -> None:
     codec = cdr.codec(topics.STATE.type_name)
     fields = nested(flatten(sample_message("TetherState")))
@@ -65,6 +72,7 @@ def test_encoding_is_deterministic_with_zeroed_padding() -> None:
     assert first[:4] == cdr.ENCAPSULATION
 
 
+@needs_tether_msgs
 def test_a_field_left_out_takes_its_default() -> None:
     codec = cdr.codec(topics.COMMAND.type_name)
     message = deserialize_message(codec.encode({"step": 7, "motor_torque": 1.5}), message_class("TetherCommand"))

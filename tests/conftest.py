@@ -1,0 +1,44 @@
+"""Tests that need the built workspace skip cleanly without it, unless TETHER_REQUIRE_ROS=1.
+
+A test marked `ros` (every test under tests/ros, see tests/ros/conftest.py, and a few that call the
+installed tool or the generated message classes) needs tether_msgs, which `make build` generates and
+`source scripts/env.bash` puts on the path. Without it those tests are skipped and tests/ros is not
+collected at all (its modules import tether_msgs), so that `pytest` on a fresh clone runs what it can.
+`make test` sets TETHER_REQUIRE_ROS=1: there a missing workspace is an error, never a silent skip.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+
+import pytest
+
+WORKSPACE_IMPORTABLE = importlib.util.find_spec("tether_msgs") is not None
+REQUIRE_ROS = os.environ.get("TETHER_REQUIRE_ROS") == "1"
+NO_WORKSPACE = (
+    "needs the built workspace, but tether_msgs is not importable: "
+    "run `make build` and `source scripts/env.bash` (make test does both)"
+)
+
+if not WORKSPACE_IMPORTABLE and REQUIRE_ROS:
+    raise pytest.UsageError(f"TETHER_REQUIRE_ROS=1: the suite {NO_WORKSPACE}")
+
+# Paths relative to this directory that pytest does not collect.
+collect_ignore = [] if WORKSPACE_IMPORTABLE else ["ros"]
+
+
+def pytest_report_header() -> str | None:
+    if WORKSPACE_IMPORTABLE:
+        return None
+    return f"tests/ros not collected and tests marked ros skipped: the suite {NO_WORKSPACE}"
+
+
+@pytest.hookimpl(trylast=True)  # after tests/ros/conftest.py has marked its tests
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    if WORKSPACE_IMPORTABLE:
+        return
+    skip = pytest.mark.skip(reason=NO_WORKSPACE)
+    for item in items:
+        if item.get_closest_marker("ros") is not None:
+            item.add_marker(skip)
