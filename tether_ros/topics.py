@@ -36,3 +36,5 @@ RELEASED = Topic(names.RELEASED, "tether_msgs/msg/ReleasedBody", _STREAM)
 MARKERS = Topic(names.MARKERS, "visualization_msgs/msg/MarkerArray", QosProfile(depth=10))
 
 ALL_TOPICS = (CLOCK, STATE, ORBIT, COMMAND, EVENT_REQUESTS, EVENTS, RELEASED, MARKERS)
+DYNAMICS_OUTPUTS = (CLOCK, STATE, ORBIT, EVENTS, RELEASED, MARKERS)
+"""The topics the dynamics node publishes (the controller publishes COMMAND, capture_event_node EVENT_REQUESTS)."""

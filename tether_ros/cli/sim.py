@@ -2,13 +2,17 @@
 
 The scenario is validated before anything starts; an invalid one is refused with a message naming the
 key and exit status 2. Exit status 0 means the run reached the scenario's end and the bag is closed;
-1 means it did not (a node died, or the facility reached an end stop), and the bag still reads.
+1 means it did not (a node died or gave up waiting, or the facility reached an end stop), and the bag
+still reads; 130 means a signal (Ctrl-C, SIGTERM) stopped it, and the bag is closed.
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -16,6 +20,7 @@ from tether_ros.bags.errors import BagError
 from tether_ros.cli.errors import UsageError
 from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.runner.progress import Progress
+from tether_ros.runner.protocol import DEFAULT_WAIT_TIMEOUT_S
 
 # The scenario schema (pydantic) and the runner (SciPy, NumPy) are imported where they are used,
 # so that every other `tether` call, `--help` included, starts without them.
@@ -25,6 +30,7 @@ if TYPE_CHECKING:
 
 EXIT_OK = 0
 EXIT_RUN_FAILED = 1
+EXIT_INTERRUPTED = 130
 
 
 def _load(path: Path) -> Scenario:
@@ -45,10 +51,37 @@ def _report(summary: RunSummary) -> int:
         f"(real-time factor {summary.real_time_factor:,.0f}x), {summary.events} events, "
         f"{summary.message_count} messages"
     )
+    if summary.interrupted:
+        print(
+            f"tether sim: interrupted at t = {summary.simulated_s:,.1f} s; the bag {summary.bag_dir} is closed",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     if summary.status is not RunStatus.COMPLETED:
-        print(f"tether sim: the run stopped early: {summary.status.value}", file=sys.stderr)
+        print(f"tether sim: the run ended early: {summary.stop_reason or summary.status.value}", file=sys.stderr)
         return EXIT_RUN_FAILED
     return EXIT_OK
+
+
+@contextmanager
+def _interrupt_once() -> Iterator[None]:
+    """The first SIGINT, SIGTERM or SIGHUP interrupts a headless run; later ones must not cut the bag's close."""
+    interrupted = False
+
+    def handler(signum: int, frame: object) -> None:
+        del signum, frame
+        nonlocal interrupted
+        if not interrupted:
+            interrupted = True
+            raise KeyboardInterrupt
+
+    numbers = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+    previous = {number: signal.signal(number, handler) for number in numbers}
+    try:
+        yield
+    finally:
+        for number, old in previous.items():
+            signal.signal(number, old)
 
 
 def sim(args: argparse.Namespace) -> int:
@@ -56,22 +89,58 @@ def sim(args: argparse.Namespace) -> int:
     scenario = _load(args.scenario)
     if args.output.exists():
         raise UsageError(f"{args.output}: a bag or file is already there; refusing to overwrite it")
+    wait_for = _wait_for_topics(args)
     progress = Progress(scenario.duration, enabled=None if not args.quiet else False)
     try:
         if args.headless:
             from tether_ros.runner.headless import run_headless
 
-            return _report(run_headless(scenario, args.output, progress))
-        from tether_ros.runner.processes import ExecutableNotFoundError, run_processes
+            with _interrupt_once():
+                return _report(run_headless(scenario, args.output, progress))
+        from tether_ros.runner.domains import DomainUnavailableError
+        from tether_ros.runner.processes import ExecutableNotFoundError, RunOptions, run_processes
 
+        options = RunOptions(wait_for=wait_for, wait_timeout_s=args.wait_timeout)
+        announce = None if args.quiet else _announce
         try:
-            return run_processes(args.scenario, scenario, args.output, progress)
+            return run_processes(args.scenario, scenario, args.output, progress, options, announce)
         except ExecutableNotFoundError as error:
             raise UsageError(f"{error} (or run with --headless, which needs no ROS)") from None
+        except DomainUnavailableError as error:
+            raise UsageError(str(error)) from None
     except (ModelParameterError, StateValueError) as error:
         raise UsageError(f"invalid scenario {args.scenario}: {error}") from None
     except BagError as error:
         raise UsageError(str(error)) from None
+
+
+def _announce(line: str) -> None:
+    print(f"tether sim: {line}", file=sys.stderr)
+
+
+def _wait_for_topics(args: argparse.Namespace) -> tuple[str, ...]:
+    """The ``--wait-for`` topics, each one the project publishes; refused for headless runs (no DDS)."""
+    from tether_ros import topics
+
+    wanted = tuple(topic for group in args.wait_for for topic in group)
+    if wanted and args.headless:
+        raise UsageError("--wait-for needs DDS: a headless run publishes nothing (drop --headless)")
+    names = [topic.name for topic in topics.ALL_TOPICS]
+    unknown = [topic for topic in wanted if topic not in names]
+    if unknown:
+        raise UsageError(f"--wait-for {', '.join(unknown)}: not a topic of the run (its topics: {', '.join(names)})")
+    return wanted
+
+
+def _comma_list(text: str) -> list[str]:
+    return [item.strip() for item in text.split(",") if item.strip()]
+
+
+def _non_negative(text: str) -> float:
+    value = float(text)
+    if not 0.0 <= value < float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
+    return value
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -87,5 +156,22 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("scenario", type=Path, metavar="SCENARIO.yaml", help="scenario file")
     parser.add_argument("--output", "-o", type=Path, required=True, metavar="BAGDIR", help="bag directory to create")
     parser.add_argument("--headless", action="store_true", help="one process, core only, no DDS")
-    parser.add_argument("--quiet", "-q", action="store_true", help="no progress line")
+    parser.add_argument("--quiet", "-q", action="store_true", help="no progress line, no start-up lines")
+    parser.add_argument(
+        "--wait-for",
+        type=_comma_list,
+        action="append",
+        default=[],
+        metavar="TOPIC[,TOPIC]",
+        help="start the first step only once each TOPIC has one more subscriber than the run's own "
+        "(yours, started before or after tether sim); repeat a topic to wait for more",
+    )
+    parser.add_argument(
+        "--wait-timeout",
+        type=_non_negative,
+        default=DEFAULT_WAIT_TIMEOUT_S,
+        metavar="S",
+        help="wall seconds the nodes wait for subscribers, event requests and commands before giving up "
+        "(0: no limit; default: %(default)s)",
+    )
     parser.set_defaults(verb=sim)

@@ -89,6 +89,8 @@ class Run:
     """Event groups whose trigger has not come yet."""
     released: list[ReleasedBody] = field(default_factory=list)
     """Every body that has left the tether, in order."""
+    end_stop_side: int = 0
+    """+1 (z = +z_max, the end-1 side) or -1 (the end-2 side) once the run ended at an end stop, else 0."""
     _cruise: Cruise | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -159,6 +161,7 @@ class Run:
             self.state = result.state
             if result.status is StepStatus.END_STOP:
                 self.status = RunStatus.END_STOP
+                self.end_stop_side = result.end_stop
                 break
             if result.status is StepStatus.TRIGGERED:
                 group = next(group for group in self.pending if group.trigger is result.trigger)
@@ -221,6 +224,19 @@ class Run:
         return any(
             isinstance(group.trigger, TimeTrigger) and group.trigger.time <= self.state.time for group in self.pending
         )
+
+
+def end_stop_description(run: Run) -> str:
+    """What a user reads when ``run`` ended at an end stop: when, at which side, and what to change."""
+    z_max = run.configuration.model.limits.z_max
+    side = "end-1" if run.end_stop_side > 0 else "end-2"
+    return (
+        f"the facility reached the axial end stop at t = {run.state.time:,.3f} s (step {run.step}) on the {side} "
+        f"side, z = {run.state.z:+,.3f} m against z_max = {z_max:,.3f} m; the simulator does not integrate past "
+        f"an end stop. To stay clear of it, add axial_reset to controller.modes (it holds the facility at the "
+        f"centre of mass), lower controller.axial_force, or raise actuators.z_max (it must stay below "
+        f"tether.half_length = {run.configuration.half_length:,.1f} m)"
+    )
 
 
 def control_inputs(configuration: Configuration, state: MotionState) -> ControlInputs:

@@ -20,10 +20,7 @@ from rclpy.executors import Executor, SingleThreadedExecutor
 from rclpy.node import Node
 
 from tether_ros.core.scenario import Scenario, ScenarioError, load_scenario
-
-EXIT_OK = 0
-EXIT_FAILED = 1
-EXIT_USAGE = 2
+from tether_ros.runner.protocol import EXIT_OK, EXIT_USAGE, OUTCOME_PREFIX
 
 
 class NodeConfigurationError(ValueError):
@@ -64,6 +61,13 @@ def scenario_parameter(node: Node) -> Scenario:
         return load_scenario(path)
     except ScenarioError as error:
         raise NodeConfigurationError(f"parameter 'scenario': {error}") from None
+
+
+def stop_node(node: Node, code: int, reason: str) -> None:
+    """End ``node``'s spin (:func:`run_node`) with ``code``; the reason is logged and printed on an OUTCOME line."""
+    node.get_logger().error(reason)
+    print(f"{OUTCOME_PREFIX}{reason}", flush=True)
+    node.exit_code = code  # type: ignore[attr-defined]
 
 
 def help_parser(program: str, description: str, parameters: Sequence[tuple[str, str]]) -> argparse.ArgumentParser:

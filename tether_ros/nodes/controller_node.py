@@ -11,6 +11,7 @@ happens at the same step in every run.
 from __future__ import annotations
 
 import sys
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from operator import itemgetter
@@ -28,8 +29,9 @@ from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.model import Configuration, EndBody
 from tether_ros.core.run import control_inputs
 from tether_ros.core.state import MotionState
-from tether_ros.nodes.common import NodeConfigurationError, declare, run_node
+from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
+from tether_ros.runner.protocol import DEFAULT_WAIT_TIMEOUT_S, EXIT_TIMED_OUT
 
 NODE_NAME = "controller_node"
 RETRY_PERIOD_S = 0.01
@@ -39,6 +41,8 @@ KIND_NAMES = ("capture", "loss", "release")
 PARAMETERS = (
     ("scenario", "path of the scenario YAML (its controller section, actuators and bodies)"),
     ("command_subscribers", "publish the first command once /tether/command has this many subscribers"),
+    ("hold_timeout", f"wall s a state may wait for its command's conditions before the node gives up "
+                     f"(0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
 )
 
 _COORDINATES = ("r", "theta", "psi", "z", "beta", "r_dot", "theta_dot", "psi_dot", "z_dot", "beta_dot")
@@ -91,6 +95,9 @@ class ControllerNode(Node):
         self.command_subscribers = declare(
             self, "command_subscribers", 1, "subscribers of /tether/command to wait for", minimum=0, maximum=100
         )
+        self.hold_timeout = declare(
+            self, "hold_timeout", DEFAULT_WAIT_TIMEOUT_S, "wall s a state may be held (0: none)", minimum=0.0
+        )
         try:
             setup = build_run(scenario)
         except (ModelParameterError, StateValueError) as error:
@@ -100,7 +107,9 @@ class ControllerNode(Node):
         self.configuration = setup.configuration
         self.controller = Controller(setup.controller)
         self.reports_seen = 0
+        self.exit_code: int | None = None
         self.held: StateSample | None = None
+        self.held_since = 0.0
         self.publisher = self.create_publisher(TetherCommand, topics.COMMAND.name, to_rclpy(topics.COMMAND.qos))
         self.create_subscription(TetherState, topics.STATE.name, self.on_state, to_rclpy(topics.STATE.qos), raw=True)
         self.create_subscription(PayloadEventReport, topics.EVENTS.name, self.on_event, to_rclpy(topics.EVENTS.qos))
@@ -116,13 +125,30 @@ class ControllerNode(Node):
 
     def on_state(self, data: bytes) -> None:
         self.held = read_state(data)
+        self.held_since = time.monotonic()
         self.retry_held()
+
+    def waiting_for(self, message: StateSample) -> str:
+        """What the command answering ``message`` still waits for ('' when it can go)."""
+        if message.event_count > self.reports_seen:
+            return f"event reports on {topics.EVENTS.name} {self.reports_seen}/{message.event_count}"
+        subscribers = self.publisher.get_subscription_count()
+        if subscribers < self.command_subscribers:
+            return f"subscribers on {topics.COMMAND.name} {subscribers}/{self.command_subscribers}"
+        return ""
 
     def retry_held(self) -> None:
         message = self.held
-        if message is None or message.event_count > self.reports_seen:
+        if message is None or self.exit_code is not None:
             return
-        if self.publisher.get_subscription_count() < self.command_subscribers:
+        missing = self.waiting_for(message)
+        if missing:
+            waited = time.monotonic() - self.held_since
+            if self.hold_timeout and waited >= self.hold_timeout:
+                stop_node(
+                    self, EXIT_TIMED_OUT, f"gave up after {waited:.1f} s holding the state of step {message.step}: "
+                    f"waiting for {missing}"
+                )
             return
         self.held = None
         if message.step >= self.step_count:

@@ -3,12 +3,19 @@
 Lockstep (default): after publishing the state of step ``k`` (and ``/clock``), the node waits until it
 holds the controller's command for step ``k + 1``, then integrates that step. The run is deterministic.
 Paced: every ``control_step / rate`` wall seconds it integrates a step with the latest command it holds.
-At the end it waits until every subscriber has acknowledged every message, then exits (0 if the scenario
-ran to its end, 1 if the facility reached an end stop).
+In both modes the first step waits until every topic has the subscribers it must have and the scheduled
+event requests are in, so that nothing misses the start and no scheduled event comes late.
+At the end it waits until every subscriber has acknowledged every message, then exits.
+
+Every wait is bounded (``startup_timeout``, ``command_timeout``), and the node refuses to share its topics
+with another run: a second publisher of a topic it publishes, or more than one on a topic it reads, stops it.
+Exit statuses (``tether_ros.runner.protocol``): 0 the scenario ran to its end, 3 the facility reached an end
+stop, 4 a wait ran out, 5 another publisher in the domain; the reason is printed on an ``OUTCOME`` line.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -33,17 +40,29 @@ from tether_ros import cdr, convert, topics
 from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.core.build import build_run
 from tether_ros.core.errors import ModelParameterError, StateValueError
-from tether_ros.core.run import Run, RunStatus, StepReport
+from tether_ros.core.run import Run, RunStatus, StepReport, end_stop_description
 from tether_ros.core.scenario import ScenarioError
 from tether_ros.core.state import Controls
-from tether_ros.nodes.common import EXIT_FAILED, EXIT_OK, NodeConfigurationError, declare, run_node
+from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
+from tether_ros.nodes.graph import foreign_publishers
 from tether_ros.runner import outbox
+from tether_ros.runner.protocol import (
+    DEFAULT_WAIT_TIMEOUT_S,
+    EXIT_END_STOP,
+    EXIT_FOREIGN,
+    EXIT_OK,
+    EXIT_TIMED_OUT,
+    PROGRESS_PREFIX,
+    parse_subscriber_entries,
+)
 
 NODE_NAME = "dynamics_node"
 ACK_TIMEOUT_S = 10.0
 """Wall seconds to wait at the end for subscribers to acknowledge the last messages."""
 STARTUP_POLL_S = 0.02
+WATCH_PERIOD_S = 0.5
+"""Wall seconds between checks of the graph (other publishers) and of the lockstep's progress."""
 _COMMAND_CODEC = cdr.codec(topics.COMMAND.type_name)
 _READ_COMMAND = itemgetter(*(_COMMAND_CODEC.index(name) for name in ("step", "motor_torque", "axial_force")))
 WAIT_REPORT_INTERVAL_S = 5.0
@@ -52,9 +71,10 @@ PARAMETERS = (
     ("scenario", "path of the scenario YAML (bodies, orbit, duration, control step, events)"),
     ("mode", "'lockstep' (default: a step per controller command) or 'paced' (rate x wall time)"),
     ("rate", "paced mode: simulated seconds per wall second (> 0)"),
-    ("state_subscribers", "start once /tether/state has this many subscribers (controller, recorder, ...)"),
-    ("wait_for_recorder", "also wait until every published topic has a subscriber (the runner sets it)"),
-    ("expected_event_requests", "lockstep: scheduled event requests to hold before the first step"),
+    ("subscribers", "start once each TOPIC=N entry's topic has N subscribers (default ['/tether/state=1'])"),
+    ("expected_event_requests", "scheduled event requests to hold before the first step"),
+    ("startup_timeout", f"wall s to wait for subscribers and requests (0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
+    ("command_timeout", f"lockstep: wall s to wait for a command (0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
     ("progress_interval", "wall seconds between 'PROGRESS <t> <events>' lines on stdout (0: none)"),
 )
 
@@ -67,18 +87,27 @@ class DynamicsNode(Node):
         if self.mode not in ("lockstep", "paced"):
             raise NodeConfigurationError(f"parameter 'mode' must be 'lockstep' or 'paced', not {self.mode!r}")
         self.rate = declare(self, "rate", scenario.time.rate, "paced: simulated s per wall s", minimum=1e-6)
-        self.state_subscribers = declare(
-            self, "state_subscribers", 1, "subscribers of /tether/state to wait for", minimum=0, maximum=100
-        )
-        self.wait_for_recorder = declare(self, "wait_for_recorder", False, "wait for a subscriber on every topic")
+        entries = declare(self, "subscribers", [f"{topics.STATE.name}=1"], "TOPIC=N: subscribers to wait for")
+        try:
+            self.required_subscribers = parse_subscriber_entries(entries)
+        except ValueError as error:
+            raise NodeConfigurationError(f"parameter 'subscribers': {error}") from None
         self.expected_requests = declare(
             self, "expected_event_requests", 0, "scheduled event requests to hold first", minimum=0, maximum=100000
+        )
+        self.startup_timeout = declare(
+            self, "startup_timeout", DEFAULT_WAIT_TIMEOUT_S, "wall s to wait for the first step (0: none)", minimum=0.0
+        )
+        self.command_timeout = declare(
+            self, "command_timeout", DEFAULT_WAIT_TIMEOUT_S, "lockstep: wall s to wait for a command", minimum=0.0
         )
         self.progress_interval = declare(
             self, "progress_interval", 0.0, "wall s between progress lines on stdout", minimum=0.0
         )
         self.last_progress = 0.0
-        self.last_wait_report = time.monotonic()
+        self.created_wall = time.monotonic()
+        self.last_wait_report = self.created_wall
+        self.last_step_wall = self.created_wall
         try:
             # Events come from capture_event_node as requests, not from the scenario file.
             self.run = Run(build_run(scenario), schedule_scenario_events=False)
@@ -101,12 +130,17 @@ class DynamicsNode(Node):
         }
         self.publishers_by_topic = {
             topic.name: self.create_publisher(self.message_types[topic.name], topic.name, to_rclpy(topic.qos))
-            for topic in topics.ALL_TOPICS
-            if topic.name in self.message_types
+            for topic in topics.DYNAMICS_OUTPUTS
         }
+        unknown = sorted(set(self.required_subscribers) - set(self.publishers_by_topic))
+        if unknown:
+            raise NodeConfigurationError(
+                f"parameter 'subscribers': this node does not publish {', '.join(unknown)} "
+                f"(it publishes {', '.join(self.publishers_by_topic)})"
+            )
         # Messages go out as CDR bytes packed by tether_ros.cdr: no rclpy message object on the way.
         self.encoders: dict[str, Callable[[convert.Fields], bytes]] = {
-            topic.name: cdr.encoder(topic.type_name) for topic in topics.ALL_TOPICS if topic.name in self.message_types
+            topic.name: cdr.encoder(topic.type_name) for topic in topics.DYNAMICS_OUTPUTS
         }
         self.create_subscription(
             TetherCommand, topics.COMMAND.name, self.on_command, to_rclpy(topics.COMMAND.qos), raw=True
@@ -116,38 +150,70 @@ class DynamicsNode(Node):
         )
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.startup_timer = self.create_timer(STARTUP_POLL_S, self.try_start, clock=wall)
+        self.create_timer(WATCH_PERIOD_S, self.watch, clock=wall)
         period = scenario.control_step / self.rate if self.mode == "paced" else 1.0
         self.paced_timer = self.create_timer(period, self.on_paced_tick, clock=wall, autostart=False)
 
     # ---------------------------------------------------------------- start-up
     def waiting_for(self) -> list[str]:
         """What start-up still waits for (empty when ready)."""
-        counts = {name: publisher.get_subscription_count() for name, publisher in self.publishers_by_topic.items()}
         missing = []
-        if counts[topics.STATE.name] < self.state_subscribers:
-            missing.append(f"{topics.STATE.name} subscribers {counts[topics.STATE.name]}/{self.state_subscribers}")
-        if self.wait_for_recorder:
-            missing += [f"a subscriber on {name}" for name, count in counts.items() if count < 1]
-        if self.mode == "lockstep" and len(self.request_ids) < self.expected_requests:
-            missing.append(f"event requests {len(self.request_ids)}/{self.expected_requests}")
+        for name, required in self.required_subscribers.items():
+            count = self.publishers_by_topic[name].get_subscription_count()
+            if count < required:
+                missing.append(f"subscribers on {name} {count}/{required}")
+        if len(self.request_ids) < self.expected_requests:
+            received = f"{len(self.request_ids)}/{self.expected_requests}"
+            missing.append(f"scheduled event requests on {topics.EVENT_REQUESTS.name} {received}")
         return missing
 
     def try_start(self) -> None:
-        if self.started:
+        if self.started or self.exit_code is not None:
             return
         missing = self.waiting_for()
+        now = time.monotonic()
         if missing:
-            now = time.monotonic()
-            if now - self.last_wait_report >= WAIT_REPORT_INTERVAL_S:
+            if self.startup_timeout and now - self.created_wall >= self.startup_timeout:
+                waited = f"gave up after {self.startup_timeout:g} s waiting for "
+                stop_node(self, EXIT_TIMED_OUT, waited + ", ".join(missing))
+            elif now - self.last_wait_report >= WAIT_REPORT_INTERVAL_S:
                 self.last_wait_report = now
                 self.get_logger().info("waiting for " + ", ".join(missing))
             return
+        if self.refuse_foreign_publishers():
+            return
         self.started = True
-        self.started_wall = time.monotonic()
+        self.started_wall = self.last_step_wall = now
         self.startup_timer.cancel()
         self.publish_state()
         if self.mode == "paced":
             self.paced_timer.reset()
+
+    def watch(self) -> None:
+        """Stop when another run shares the domain, or when lockstep has waited too long for a command."""
+        if self.exit_code is not None or self.refuse_foreign_publishers():
+            return
+        waited = time.monotonic() - self.last_step_wall
+        if self.started and self.mode == "lockstep" and self.command_timeout and waited >= self.command_timeout:
+            stop_node(
+                self,
+                EXIT_TIMED_OUT,
+                f"no command for step {self.run.step + 1} on {topics.COMMAND.name} for {waited:.1f} s "
+                f"({self.count_publishers(topics.COMMAND.name)} publishers): is the controller running?",
+            )
+
+    def refuse_foreign_publishers(self) -> bool:
+        """Stop (and return True) if a topic of this run has a publisher that is not of this run."""
+        found = foreign_publishers(self, self.publishers_by_topic, (topics.COMMAND.name, topics.EVENT_REQUESTS.name))
+        if found:
+            domain = os.environ.get("ROS_DOMAIN_ID", "0")
+            stop_node(
+                self,
+                EXIT_FOREIGN,
+                f"another run or program publishes in ROS domain {domain}: {found}; two runs in one domain would "
+                f"mix their messages, so this run stops (let tether sim choose a free domain: unset ROS_DOMAIN_ID)",
+            )
+        return bool(found)
 
     # ---------------------------------------------------------------- inputs
     def on_command(self, data: bytes) -> None:
@@ -168,6 +234,8 @@ class DynamicsNode(Node):
         except ScenarioError as error:
             self.get_logger().error(f"refused: {error}")
             return
+        if self.refuse_foreign_publishers():
+            return
         if event.id in self.request_ids:
             self.get_logger().warning(f"ignoring a second request with id {event.id!r}")
             return
@@ -186,6 +254,7 @@ class DynamicsNode(Node):
 
     def advance(self, controls: Controls) -> None:
         report = self.run.advance(controls)
+        self.last_step_wall = time.monotonic()
         for refusal in report.refusals:
             self.get_logger().error(f"event {refusal.id!r} refused at t = {refusal.time:.6f} s: {refusal.reason}")
         self.publish_state(report)
@@ -195,7 +264,7 @@ class DynamicsNode(Node):
             now = time.monotonic()
             if now - self.last_progress >= self.progress_interval or self.exit_code is not None:
                 self.last_progress = now
-                print(f"PROGRESS {self.run.time_ns / 1e9:.3f} {self.run.event_count}", flush=True)
+                print(f"{PROGRESS_PREFIX}{self.run.time_ns / 1e9:.3f} {self.run.event_count}", flush=True)
 
     def publish_state(self, report: StepReport | None = None) -> None:
         messages = outbox.boundary_messages(self.run, report)
@@ -218,7 +287,10 @@ class DynamicsNode(Node):
             f"{self.run.step} steps in {loop_wall:.3f} s wall ({self.run.step / loop_wall:.1f} steps/s), "
             f"then {ack_wall:.3f} s for every subscriber to acknowledge the last messages"
         )
-        self.exit_code = EXIT_OK if status is RunStatus.COMPLETED else EXIT_FAILED
+        if status is RunStatus.COMPLETED:
+            self.exit_code = EXIT_OK
+        else:
+            stop_node(self, EXIT_END_STOP, end_stop_description(self.run))
 
 
 def main(argv: Sequence[str] | None = None) -> int:

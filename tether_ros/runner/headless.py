@@ -19,7 +19,7 @@ from tether_ros.bags.writer import BagWriter, WriterOptions
 from tether_ros.convert import EVENT_KINDS
 from tether_ros.core.build import build_run
 from tether_ros.core.control import Controller
-from tether_ros.core.run import EventRefusal, Run, RunStatus
+from tether_ros.core.run import EventRefusal, Run, RunStatus, end_stop_description
 from tether_ros.core.scenario import Scenario, scenario_to_yaml
 from tether_ros.core.state import Controls
 from tether_ros.runner import outbox
@@ -27,6 +27,7 @@ from tether_ros.runner.progress import Progress
 
 RUN_MODE_KEY = "tether_ros.mode"
 RUN_STATUS_KEY = "tether_ros.status"
+INTERRUPTED_STATUS = "interrupted"
 
 
 @dataclass(frozen=True)
@@ -40,6 +41,10 @@ class RunSummary:
     events: int
     message_count: int
     refusals: tuple[EventRefusal, ...] = ()
+    stop_reason: str = ""
+    """Why the run ended early, for the user ('' when it completed)."""
+    interrupted: bool = False
+    """A signal (Ctrl-C, SIGTERM) ended the run; the bag holds the steps before it, and is closed."""
 
     @property
     def real_time_factor(self) -> float:
@@ -98,23 +103,27 @@ def run_headless(scenario: Scenario, output: Path | str, progress: Progress | No
     started = time.monotonic()
     bag = BagWriter(output, writer_options(scenario, "headless"))
     refusals: list[EventRefusal] = []
+    interrupted = False
     with bag:
         recorder = _Recorder(bag, scenario)
-        for topic, fields in outbox.event_requests(scenario) + outbox.boundary_messages(run):
-            recorder.write(topic, fields, 0)
-        while run.status is RunStatus.RUNNING:
-            time_ns = run.time_ns
-            command = controller.command(run.control_inputs(), scenario.control_step)
-            recorder.write(topics.COMMAND, convert.command_fields(command, run.step + 1, time_ns), time_ns)
-            report = run.advance(Controls(command.motor_torque, command.axial_force))
-            for topic, fields in outbox.boundary_messages(run, report):
-                recorder.write(topic, fields, report.time_ns)
-            for event in report.events:
-                controller.on_event(EVENT_KINDS[event.kind])
-            refusals.extend(report.refusals)
-            if progress is not None:
-                progress.update(report.time_ns / 1e9, run.event_count)
-        bag.set_custom_data(RUN_STATUS_KEY, run.status.value)
+        try:
+            for topic, fields in outbox.event_requests(scenario) + outbox.boundary_messages(run):
+                recorder.write(topic, fields, 0)
+            while run.status is RunStatus.RUNNING:
+                time_ns = run.time_ns
+                command = controller.command(run.control_inputs(), scenario.control_step)
+                recorder.write(topics.COMMAND, convert.command_fields(command, run.step + 1, time_ns), time_ns)
+                report = run.advance(Controls(command.motor_torque, command.axial_force))
+                for topic, fields in outbox.boundary_messages(run, report):
+                    recorder.write(topic, fields, report.time_ns)
+                for event in report.events:
+                    controller.on_event(EVENT_KINDS[event.kind])
+                refusals.extend(report.refusals)
+                if progress is not None:
+                    progress.update(report.time_ns / 1e9, run.event_count)
+        except KeyboardInterrupt:
+            interrupted = True  # the bag keeps every step written so far and is closed below
+        bag.set_custom_data(RUN_STATUS_KEY, INTERRUPTED_STATUS if interrupted else run.status.value)
     if progress is not None:
         progress.finish(run.time_ns / 1e9, run.event_count)
     return RunSummary(
@@ -127,4 +136,6 @@ def run_headless(scenario: Scenario, output: Path | str, progress: Progress | No
         events=run.event_count,
         message_count=bag.message_count,
         refusals=tuple(refusals),
+        stop_reason=end_stop_description(run) if run.status is RunStatus.END_STOP else "",
+        interrupted=interrupted,
     )

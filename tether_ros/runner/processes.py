@@ -1,27 +1,46 @@
 """The process runner behind ``tether sim``: the three nodes and the recorder as separate ROS 2 processes.
 
+Each run talks in a ROS domain of its own (:mod:`tether_ros.runner.domains`): ``ROS_DOMAIN_ID`` if the user
+sets it, else a free one reserved for the run, so that concurrent runs never hear each other.
 Start order: the recorder, then the controller and the capture-event node, then the dynamics node, which
-waits (lockstep) until every topic it publishes has a subscriber and it holds the scheduled event requests.
+waits until every topic it publishes has the subscribers it must have (the controller, the recorder for the
+recorded topics, and one per ``--wait-for``) and it holds the scheduled event requests; every such wait is
+bounded, and a node whose wait runs out says what it missed and exits.
 The run ends when the dynamics node exits: it has waited until every subscriber acknowledged its last
 messages, so the others are then stopped with SIGINT, the recorder last, which closes the bag.
 If any process dies first, the others are stopped the same way, the runner names the process and prints
-its last log lines, and the bag (closed by the recorder, or repairable) still reads.
+why (its ``OUTCOME`` line, or its last log lines), and the bag (closed by the recorder, or repairable) still
+reads. The nodes run in a process group of their own, so a Ctrl-C reaches the runner alone, which then
+stops them in that order; they also get SIGTERM if the runner itself dies (Linux ``PR_SET_PDEATHSIG``).
 """
 
 from __future__ import annotations
 
+import ctypes
 import os
+import shutil
 import signal
 import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
+from tether_ros import topics
 from tether_ros.core.scenario import Scenario
+from tether_ros.runner.domains import Domain, environment_for, run_domain
+from tether_ros.runner.headless import recorded_topics
 from tether_ros.runner.progress import Progress
+from tether_ros.runner.protocol import (
+    DEFAULT_WAIT_TIMEOUT_S,
+    EXIT_END_STOP,
+    OUTCOME_PREFIX,
+    PROGRESS_PREFIX,
+    subscriber_entries,
+)
 
 EXIT_OK = 0
 EXIT_RUN_FAILED = 1
@@ -30,8 +49,16 @@ POLL_INTERVAL_S = 0.05
 STOP_TIMEOUT_S = 15.0
 """Wall seconds a process gets to exit after SIGINT before it is killed."""
 LOG_TAIL_LINES = 20
-PROGRESS_PREFIX = "PROGRESS "
-"""Lines the dynamics node prints on stdout for the runner's progress display."""
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+_PR_SET_PDEATHSIG = 1
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    wait_for: tuple[str, ...] = ()
+    """Topics that must each have one more subscriber (the user's) before the first step."""
+    wait_timeout_s: float = DEFAULT_WAIT_TIMEOUT_S
+    """How long the nodes wait for subscribers, event requests and commands before giving up (0: no limit)."""
 
 
 class ExecutableNotFoundError(FileNotFoundError):
@@ -53,6 +80,18 @@ def executable(name: str) -> Path:
     return path
 
 
+def _die_with_parent(parent_pid: int) -> Callable[[], None]:
+    """A ``preexec_fn`` that makes the child get SIGTERM when the runner dies, however it dies."""
+
+    def set_parent_death_signal() -> None:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+        if os.getppid() != parent_pid:  # the runner died before the signal was armed
+            os._exit(EXIT_RUN_FAILED)
+
+    return set_parent_death_signal
+
+
 @dataclass
 class NodeProcess:
     name: str
@@ -62,7 +101,15 @@ class NodeProcess:
 
     def start(self, environment: dict[str, str]) -> None:
         with self.log_path.open("wb") as log:  # the child keeps its own copy of the descriptor
-            self.process = subprocess.Popen(self.command, stdout=log, stderr=subprocess.STDOUT, env=environment)
+            self.process = subprocess.Popen(
+                self.command,
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                stdin=subprocess.DEVNULL,
+                env=environment,
+                process_group=0,  # a terminal's Ctrl-C goes to the runner, which stops the nodes in order
+                preexec_fn=_die_with_parent(os.getpid()),  # safe here: the runner starts no threads
+            )
 
     @property
     def returncode(self) -> int | None:
@@ -81,9 +128,20 @@ class NodeProcess:
                 self.process.wait()
         return self.process.returncode
 
+    def _lines(self) -> list[str]:
+        try:
+            return self.log_path.read_text(encoding="utf-8", errors="replace").splitlines()
+        except OSError:
+            return []
+
     def tail(self, lines: int = LOG_TAIL_LINES) -> str:
-        text = self.log_path.read_text(encoding="utf-8", errors="replace").splitlines()
-        return "\n".join(line for line in text[-lines:] if not line.startswith(PROGRESS_PREFIX))
+        text = [line for line in self._lines() if not line.startswith(PROGRESS_PREFIX)]
+        return "\n".join(text[-lines:])
+
+    def outcome(self) -> str | None:
+        """The sentence of the node's last ``OUTCOME`` line: why it ended, for the user."""
+        found = [line.removeprefix(OUTCOME_PREFIX) for line in self._lines() if line.startswith(OUTCOME_PREFIX)]
+        return found[-1] if found else None
 
     def last_progress(self) -> tuple[float, int] | None:
         try:
@@ -100,7 +158,24 @@ class NodeProcess:
         return None
 
 
-def node_processes(scenario_path: Path, scenario: Scenario, output: Path, log_dir: Path) -> list[NodeProcess]:
+def subscriber_counts(scenario: Scenario, wait_for: Sequence[str]) -> tuple[dict[str, int], int]:
+    """Subscribers the dynamics node waits for per topic, and those the controller waits for on commands.
+
+    Each recorded topic has the recorder, ``/tether/state`` also the controller, ``/tether/command`` the
+    dynamics node, and each ``wait_for`` entry adds one (the user's subscriber).
+    """
+    recorded = {topic.name for topic in recorded_topics(scenario)}
+    counts = {
+        topic.name: int(topic.name in recorded) + wait_for.count(topic.name) for topic in topics.DYNAMICS_OUTPUTS
+    }
+    counts[topics.STATE.name] += 1
+    command = 1 + int(topics.COMMAND.name in recorded) + wait_for.count(topics.COMMAND.name)
+    return counts, command
+
+
+def node_processes(
+    scenario_path: Path, scenario: Scenario, output: Path, log_dir: Path, options: RunOptions = RunOptions()
+) -> list[NodeProcess]:
     """The four processes in start order, with the parameters that make them a lockstep run."""
     scenario_arg = f"scenario:={scenario_path.resolve()}"
 
@@ -119,16 +194,21 @@ def node_processes(scenario_path: Path, scenario: Scenario, output: Path, log_di
     ]
     if record.topics != "all":
         recorder_parameters.append(f"topics:=[{','.join(record.topics)}]")
+    dynamics_subscribers, command_subscribers = subscriber_counts(scenario, options.wait_for)
+    timeout = f"{options.wait_timeout_s:.9f}"  # always with a point: ROS reads it as a double
     return [
         node("recorder", *recorder_parameters),
-        node("controller_node", scenario_arg, "command_subscribers:=2"),
+        node(
+            "controller_node", scenario_arg, f"command_subscribers:={command_subscribers}", f"hold_timeout:={timeout}"
+        ),
         node("capture_event_node", scenario_arg),
         node(
             "dynamics_node",
             scenario_arg,
-            "state_subscribers:=2",  # the controller and the recorder
-            "wait_for_recorder:=true",
+            f"subscribers:=[{','.join(subscriber_entries(dynamics_subscribers))}]",
             f"expected_event_requests:={len(scenario.events)}",
+            f"startup_timeout:={timeout}",
+            f"command_timeout:={timeout}",
             "progress_interval:=0.5",
         ),
     ]
@@ -142,39 +222,103 @@ def _stop_all(processes: Sequence[NodeProcess]) -> dict[str, int | None]:
     return statuses
 
 
-def _interrupt_on_sigterm() -> None:
-    """SIGTERM (a CI timeout, ``kill``) stops the run as cleanly as Ctrl-C does."""
+@dataclass
+class _StopRequest:
+    """Set by SIGINT, SIGTERM or SIGHUP: the runner then stops the nodes in order and closes the bag.
 
-    def handler(signum: int, frame: object) -> None:
-        del signum, frame
-        raise KeyboardInterrupt
+    The handler only records the signal, so no exception ever unwinds through the stopping itself (or
+    through ``Popen.__del__``); later signals while it stops change nothing.
+    """
 
-    signal.signal(signal.SIGTERM, handler)
+    signal_number: int | None = None
+
+    def __call__(self, signum: int, frame: object) -> None:
+        del frame
+        if self.signal_number is None:
+            self.signal_number = signum
 
 
-def run_processes(scenario_path: Path, scenario: Scenario, output: Path, progress: Progress) -> int:
-    """Run the scenario through all processes into ``output``; the exit status of ``tether sim``."""
-    _interrupt_on_sigterm()
-    environment = dict(os.environ)
+@contextmanager
+def _stop_on_signals() -> Iterator[_StopRequest]:
+    request = _StopRequest()
+    previous = {number: signal.signal(number, request) for number in STOP_SIGNALS}
+    try:
+        yield request
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+
+
+def _bag_state(output: Path, recorder_status: int | None) -> str:
+    """What is true of the bag once the recorder has stopped with ``recorder_status``."""
+    if recorder_status == 0 and (output / "metadata.yaml").is_file():
+        return f"the bag {output} is closed"
+    if not output.exists():
+        return f"no bag was written at {output}"
+    return (
+        f"the recorder exited with status {recorder_status}, so the bag {output} may not be closed: "
+        f"`tether bag repair {output}` recovers what it holds"
+    )
+
+
+def run_processes(
+    scenario_path: Path,
+    scenario: Scenario,
+    output: Path,
+    progress: Progress,
+    options: RunOptions = RunOptions(),
+    announce: Callable[[str], None] | None = None,
+) -> int:
+    """Run the scenario through all processes into ``output``; the exit status of ``tether sim``.
+
+    ``announce`` receives the lines a user should see before the run starts (the ROS domain, the waits).
+    """
+    with run_domain(os.environ) as domain, _stop_on_signals() as stop_request:
+        if announce is not None:
+            announce(domain.describe())
+            for topic in options.wait_for:
+                announce(f"waiting up to {options.wait_timeout_s:g} s for a subscriber on {topic} (--wait-for)")
+        return _run(scenario_path, scenario, output, progress, options, domain, stop_request)
+
+
+def _run(
+    scenario_path: Path,
+    scenario: Scenario,
+    output: Path,
+    progress: Progress,
+    options: RunOptions,
+    domain: Domain,
+    stop_request: _StopRequest,
+) -> int:
+    environment = environment_for(domain)
     environment.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     environment["PYTHONUNBUFFERED"] = "1"
     log_dir = Path(tempfile.mkdtemp(prefix=f"tether_sim_{scenario.name}_"))
-    processes = node_processes(scenario_path, scenario, output, log_dir)
+    processes = node_processes(scenario_path, scenario, output, log_dir, options)
     dynamics = processes[-1]
     started = time.monotonic()
-    try:
-        for process in processes:
-            process.start(environment)
-        while dynamics.returncode is None:
-            dead = [process for process in processes[:-1] if process.returncode is not None]
-            if dead:
-                return _failed(dead[0], processes, output, log_dir)
-            if (latest := dynamics.last_progress()) is not None:
-                progress.update(*latest)
-            time.sleep(POLL_INTERVAL_S)
-    except KeyboardInterrupt:
-        _stop_all(processes)
-        print(f"tether sim: interrupted; the bag {output} was closed", file=sys.stderr)
+    for process in processes:
+        if stop_request.signal_number is not None:
+            break
+        process.start(environment)
+    while dynamics.returncode is None and stop_request.signal_number is None:
+        dead = [process for process in processes[:-1] if process.returncode is not None]
+        if dead:
+            return _failed(dead[0], processes, output, log_dir)
+        if (latest := dynamics.last_progress()) is not None:
+            progress.update(*latest)
+        time.sleep(POLL_INTERVAL_S)
+    if stop_request.signal_number is not None:
+        statuses = _stop_all(processes)
+        progress.finish(*(dynamics.last_progress() or (0.0, 0)))
+        reached = dynamics.last_progress()
+        when = "before the first step" if reached is None else f"at t = {reached[0]:,.1f} s"
+        name = signal.Signals(stop_request.signal_number).name
+        print(
+            f"tether sim: interrupted ({name}) {when}; {_bag_state(output, statuses['recorder'])}"
+            f" (logs in {log_dir})",
+            file=sys.stderr,
+        )
         return EXIT_INTERRUPTED
     if dynamics.returncode != 0:
         return _failed(dynamics, processes, output, log_dir)
@@ -185,17 +329,26 @@ def run_processes(scenario_path: Path, scenario: Scenario, output: Path, progres
     if failed:
         return _failed(next(p for p in processes if p.name == failed[0]), processes, output, log_dir)
     wall = time.monotonic() - started
-    print(f"{output}: completed {scenario.name} through all nodes in {wall:,.1f} s (logs in {log_dir})")
+    shutil.rmtree(log_dir, ignore_errors=True)  # kept only when something went wrong
+    print(f"{output}: completed {scenario.name} through all nodes in {wall:,.1f} s")
     return EXIT_OK
 
 
 def _failed(culprit: NodeProcess, processes: Sequence[NodeProcess], output: Path, log_dir: Path) -> int:
     status = culprit.returncode
-    _stop_all(processes)
+    statuses = _stop_all(processes)
+    outcome = culprit.outcome()
+    if status == EXIT_END_STOP and outcome is not None:
+        what = f"the run ended early: {outcome}"
+    elif outcome is not None:
+        what = f"{culprit.name} stopped the run: {outcome}"
+    else:
+        what = f"{culprit.name} exited with status {status} before the run completed; its last log lines:\n"
+        what += culprit.tail()
     print(
-        f"tether sim: {culprit.name} exited with status {status} before the run completed; "
-        f"its last log lines:\n{culprit.tail()}\n"
-        f"tether sim: the other processes were stopped; the bag {output} is closed (logs in {log_dir})",
+        f"tether sim: {what}\n"
+        f"tether sim: the other processes were stopped; {_bag_state(output, statuses['recorder'])} "
+        f"(logs in {log_dir})",
         file=sys.stderr,
     )
     return EXIT_RUN_FAILED

@@ -1,0 +1,45 @@
+"""What the nodes tell the process runner: exit statuses and the lines they print on stdout (ROS-free).
+
+A node that ends for a reason the user must read (an end stop, a wait that ran out, another run in its ROS
+domain) prints one ``OUTCOME <sentence>`` line and exits with the status of that reason; the runner prints
+the sentence instead of a log tail. The dynamics node also prints ``PROGRESS <t> <events>`` lines.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_USAGE = 2
+EXIT_END_STOP = 3
+"""The facility reached an axial end stop: the run ended early, as the model requires."""
+EXIT_TIMED_OUT = 4
+"""A bounded wait ran out (subscribers, event requests, a command)."""
+EXIT_FOREIGN = 5
+"""Another run (or another program) publishes on this run's topics in its ROS domain."""
+
+DEFAULT_WAIT_TIMEOUT_S = 60.0
+"""Wall seconds a node waits for subscribers, event requests or a command before it gives up."""
+
+OUTCOME_PREFIX = "OUTCOME "
+PROGRESS_PREFIX = "PROGRESS "
+
+SUBSCRIBERS_SEPARATOR = "="
+"""``TOPIC=N`` entries of the dynamics node's ``subscribers`` parameter."""
+
+
+def subscriber_entries(counts: dict[str, int]) -> list[str]:
+    """``TOPIC=N`` entries for the ``subscribers`` parameter, in the order given."""
+    return [f"{topic}{SUBSCRIBERS_SEPARATOR}{count}" for topic, count in counts.items() if count > 0]
+
+
+def parse_subscriber_entries(entries: Iterable[str]) -> dict[str, int]:
+    """``{topic: minimum subscriber count}`` from ``TOPIC=N`` entries; ValueError names a bad entry."""
+    counts: dict[str, int] = {}
+    for entry in entries:
+        topic, separator, count = entry.rpartition(SUBSCRIBERS_SEPARATOR)
+        if not separator or not topic.startswith("/") or not count.isdigit():
+            raise ValueError(f"{entry!r} is not TOPIC{SUBSCRIBERS_SEPARATOR}COUNT (e.g. '/tether/state=2')")
+        counts[topic] = int(count)
+    return counts
