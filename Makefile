@@ -1,10 +1,15 @@
 # tether_ros: build and test the ROS 2 Jazzy workspace from PyPI wheels.
 #
-#   make test    venv + colcon build (if their inputs changed) + ruff + mypy + the whole pytest suite
-#   make build   .venv with pinned versions, then tether_msgs and tether_ros built into install/
-#   make bench   run every benchmarks/bench_*.py
-#   make demo    the cislunar exchange of scenarios/demo.yaml through every node into bags/demo
-#   make report  run every validation case and write docs/validation/report.md with its figures
+#   make test       venv + colcon build (if their inputs changed) + ruff + mypy + the whole pytest suite
+#   make test-fast  venv + ruff + mypy + the tests that are neither slow nor ros (no build, no DDS)
+#   make build      .venv with pinned versions, then tether_msgs and tether_ros built into install/
+#   make bench      run every benchmarks/bench_*.py
+#   make demo       the cislunar exchange of scenarios/demo.yaml through every node into bags/demo
+#   make report     run every validation case and write docs/validation/report.md with its figures
+#
+# pytest runs on PYTEST_JOBS processes (pytest-xdist; 0: in this process), each test module on one of
+# them so that its module-scoped fixtures are built once; every ROS test reserves a ROS_DOMAIN_ID of
+# its own (tests/ros/conftest.py), so tests on different processes never share one.
 #
 # Each step leaves a stamp in .stamps/ that depends on the step's inputs, so a second `make test`
 # rebuilds nothing and goes straight to the checks. tether_ros is installed with --symlink-install:
@@ -17,6 +22,7 @@ SHELL := /bin/bash
 
 PYTHON ?= python3.11
 PYTEST_ARGS ?=
+PYTEST_JOBS ?= 2
 
 ROOT := $(abspath .)
 VENV := $(ROOT)/.venv
@@ -36,8 +42,15 @@ colcon_failed = { echo "make: building $(1) failed; its log follows" >&2; cat lo
 LINT_PATHS := $(wildcard tether_ros tests benchmarks) setup.py scripts
 TYPECHECK_STRICT_PATHS := tether_ros/core
 TYPECHECK_PATHS := tether_ros tests setup.py scripts $(wildcard benchmarks/*.py)
+PYTEST := python -m pytest -n $(PYTEST_JOBS) --dist loadscope
+FAST_TESTS := -m "not slow and not ros"
 
-.PHONY: venv build lint typecheck test bench demo report clean distclean constraints
+# colcon warns about every AMENT_PREFIX_PATH entry without a local_setup.* script, and the venv is one
+# (the ROS 2 wheels' prefix, the underlay). These scripts are empty: scripts/env.bash sets the venv's
+# environment. colcon then chains them into install/setup.*, as it would /opt/ros/jazzy's.
+VENV_SETUP_SCRIPTS := $(VENV)/local_setup.sh $(VENV)/local_setup.bash
+
+.PHONY: venv build lint typecheck test test-fast bench demo report clean distclean constraints
 
 # A stamp stands for its product: forget it when the product is gone (e.g. install/ was removed).
 ifeq ($(wildcard $(VENV_PYTHON)),)
@@ -67,8 +80,11 @@ $(STAMPS)/venv: $(REQUIREMENTS)
 	    -r requirements/requirements.txt
 	@touch $@
 
-$(STAMPS)/tether_msgs: $(STAMPS)/venv $(MSG_INPUTS)
-	@echo "make: colcon build tether_msgs (C/C++ and Python message code, about 20 s)"
+$(VENV_SETUP_SCRIPTS): | $(STAMPS)/venv
+	@echo "# The venv is the underlay of the colcon workspace in install/; scripts/env.bash sets its environment." > $@
+
+$(STAMPS)/tether_msgs: $(STAMPS)/venv $(MSG_INPUTS) | $(VENV_SETUP_SCRIPTS)
+	@echo "make: colcon build tether_msgs (C/C++ and Python message code, 20 s to a minute)"
 	@$(UNDERLAY_ENV) && $(COLCON_BUILD) --packages-select tether_msgs \
 	    --cmake-args -DPython3_EXECUTABLE=$(VENV_PYTHON) -DBUILD_TESTING=OFF || $(call colcon_failed,tether_msgs)
 	@touch $@
@@ -85,17 +101,24 @@ typecheck: $(STAMPS)/venv
 	$(VENV)/bin/mypy --strict $(TYPECHECK_STRICT_PATHS)
 	$(VENV)/bin/mypy $(TYPECHECK_PATHS)
 
-# Runs every check even when an earlier one fails, then fails if any did. pytest's exit status 5
-# (no test collected) counts as a failure.
-test: build
-	@failed=""; \
+# $(call checks,PYTEST_COMMAND): lint, typecheck and the pytest command. Runs every check even when an
+# earlier one fails, then fails if any did. pytest's exit status 5 (no test collected) counts as a failure.
+checks = @failed=""; \
 	$(MAKE) --no-print-directory lint || failed="$$failed lint"; \
 	$(MAKE) --no-print-directory typecheck || failed="$$failed typecheck"; \
-	$(ENV) && TETHER_REQUIRE_ROS=1 python -m pytest $(PYTEST_ARGS) || { \
-	    status=$$?; [ $$status -ne 5 ] || echo "make test: pytest collected no tests" >&2; \
+	$(ENV) && $(1) || { \
+	    status=$$?; [ $$status -ne 5 ] || echo "make $@: pytest collected no tests" >&2; \
 	    failed="$$failed pytest"; }; \
-	if [ -n "$$failed" ]; then echo "make test: FAILED:$$failed" >&2; exit 1; fi; \
-	echo "make test: lint, typecheck and pytest passed"
+	if [ -n "$$failed" ]; then echo "make $@: FAILED:$$failed" >&2; exit 1; fi; \
+	echo "make $@: lint, typecheck and pytest passed"
+
+# TETHER_REQUIRE_ROS=1: a test that needs the workspace fails without it instead of being skipped.
+test: build
+	$(call checks,TETHER_REQUIRE_ROS=1 $(PYTEST) $(PYTEST_ARGS))
+
+# Needs only the venv: without install/, tests/ros is not collected (tests/conftest.py).
+test-fast: venv
+	$(call checks,$(PYTEST) $(FAST_TESTS) $(PYTEST_ARGS))
 
 bench: build
 	@shopt -s nullglob; $(ENV); failed=""; scripts=(benchmarks/bench_*.py); \
