@@ -79,10 +79,11 @@ def test_tether_without_a_verb_is_a_usage_error(tmp_path: Path) -> None:
     assert "usage: tether" in completed.stderr
 
 
-def test_every_option_with_a_default_names_it_in_its_help() -> None:
+@pytest.mark.parametrize("verb", ["play", "bag", "version"])
+def test_every_option_with_a_default_names_it_in_its_help(verb: str) -> None:
     missing = [
         f"{parser.prog} {'/'.join(action.option_strings)}"
-        for parser in every_parser(build_parser())
+        for parser in every_parser(subparsers_of(build_parser())[verb])
         for action in parser._actions
         if action.option_strings
         and action.default not in (None, False, argparse.SUPPRESS)
