@@ -1,7 +1,7 @@
 # What the dynamics applied for one payload event (or one simultaneous group of events).
 
 std_msgs/Header header         # stamp = simulation time of the event
-string id                      # the request's id (ids joined by "+" for a group)
+string id                      # the request's id, or the group's name for requests applied together
 uint8 kind                     # PayloadEventRequest.KIND_*
 uint8 end                      # 1, 2, or 3 for both ends
 float64 time                   # s, exact simulation time the event was applied

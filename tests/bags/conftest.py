@@ -7,8 +7,10 @@ from pathlib import Path
 import pytest
 
 from tether_ros.bags.synthetic import SyntheticRun, write_synthetic_bag
+from tether_ros.core.scenario import load_scenario
+from tether_ros.runner.headless import run_headless
 
-from tests.bags.helpers import reference_bags
+from tests.bags.helpers import REPO_ROOT, reference_bags
 
 SHORT_RUN = SyntheticRun(duration_s=300.0, step_s=1.0)
 
@@ -27,3 +29,21 @@ def any_bag(request: pytest.FixtureRequest, synthetic_bag: Path) -> Path:
     if request.param == "synthetic":
         return synthetic_bag
     return next(p for p in reference_bags() if p.name == request.param)
+
+
+def _headless_bag(tmp_path_factory: pytest.TempPathFactory, scenario: str) -> Path:
+    path = tmp_path_factory.mktemp(scenario) / "run"
+    run_headless(load_scenario(REPO_ROOT / "scenarios" / f"{scenario}.yaml"), path)
+    return path
+
+
+@pytest.fixture(scope="session")
+def demo_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A headless run of scenarios/demo.yaml (about 1 s): grouped captures and releases, a lunar transfer."""
+    return _headless_bag(tmp_path_factory, "demo")
+
+
+@pytest.fixture(scope="session")
+def s6_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A headless run of scenarios/s6_loss_circular_50.yaml (about 2 s): a loss, axial reset, motor torque."""
+    return _headless_bag(tmp_path_factory, "s6_loss_circular_50")

@@ -12,8 +12,9 @@ from mcap.exceptions import McapError
 from mcap.reader import make_reader
 from rosbags.highlevel import AnyReader, AnyReaderError
 
-from .errors import NotABagError, UnknownTopicError
+from .errors import NotABagError, RepairError, UnknownTopicError
 from .metadata import SCENARIO_KEY, SCENARIO_NAME_KEY, STORAGE_IDENTIFIER, BagMetadata, TopicMetadata, read_metadata
+from .repair import _read_intact, _scan  # repair's detector: the one place that knows what an intact file is
 from .types import project_typestore
 
 REPAIR_HINT = "run `tether bag repair` on it"
@@ -28,6 +29,42 @@ class RawMessage:
     log_time_ns: int
     publish_time_ns: int
     data: bytes
+
+
+@dataclass(frozen=True)
+class FileCheck:
+    """Whether a storage file ends properly, and what of it is readable."""
+
+    path: Path
+    complete: bool
+    """It has its summary and footer: the writer closed it."""
+    readable_messages: int
+    readable_start_ns: int
+    readable_end_ns: int
+    topic_counts: dict[str, int]
+    """Readable messages per topic."""
+    trailing_bytes: int
+    """Bytes after the last complete record of an incomplete file (an interrupted write), 0 otherwise."""
+
+    def describe(self) -> str:
+        """One line for a file that does not end properly."""
+        return (
+            f"{self.path} does not end properly (no summary or footer: the recording was interrupted or the "
+            f"file truncated); {self.trailing_bytes:,} bytes follow its last complete record"
+        )
+
+
+def check_file(path: Path) -> FileCheck:
+    """Read the summary of ``path``, or, when it has none, scan its data section as repair would."""
+    intact = _read_intact(path)
+    content = intact if intact is not None else _scan(path)
+    counts: dict[str, int] = {}
+    for channel_id, count in content.counts.items():
+        topic = content.channels[channel_id].topic
+        counts[topic] = counts.get(topic, 0) + count
+    trailing = 0 if intact is not None else content.discarded_bytes
+    return FileCheck(path, intact is not None, content.message_count, content.start_ns, content.end_ns, counts,
+                     trailing)  # fmt: skip
 
 
 class BagReader:
@@ -70,6 +107,23 @@ class BagReader:
     def scenario_text(self) -> str | None:
         return self.metadata.custom_data.get(SCENARIO_KEY)
 
+    def check_files(self) -> list[FileCheck]:
+        """:func:`check_file` of each storage file; :class:`NotABagError` for a file that is not MCAP at all."""
+        checks = []
+        for path in self.files:
+            try:
+                checks.append(check_file(path))
+            except RepairError as err:
+                raise NotABagError(f"{path}: {err}") from None
+        return checks
+
+    def _unreadable(self, path: Path, err: Exception) -> NotABagError:
+        """The error for a file a reader refused: a truncated file says so, anything else gives the reader's reason."""
+        incomplete = [check for check in self.check_files() if not check.complete]
+        if incomplete:
+            return NotABagError(f"{incomplete[0].describe()}; {REPAIR_HINT}")
+        return NotABagError(f"{path} cannot be read ({err}); {REPAIR_HINT}")
+
     def raw_messages(
         self,
         topics: Collection[str] | None = None,
@@ -100,7 +154,7 @@ class BagReader:
                             data=message.data,
                         )
             except (McapError, ValueError, EOFError) as err:
-                raise NotABagError(f"{path} cannot be read ({err}); {REPAIR_HINT}") from None
+                raise self._unreadable(path, err) from None
 
     def decoded_messages(self, topic: str) -> Iterator[tuple[int, Any]]:
         """``(log_time_ns, message)`` of one topic, decoded with the bag's own definitions."""
@@ -118,7 +172,7 @@ class BagReader:
             reader = AnyReader([self.path], default_typestore=project_typestore())
             reader.open()
         except (AnyReaderError, FileNotFoundError) as err:
-            raise NotABagError(f"{self.path} cannot be opened by rosbags: {err}; {REPAIR_HINT}") from None
+            raise self._unreadable(self.path, err) from None
         try:
             yield reader
         finally:

@@ -7,50 +7,70 @@ from pathlib import Path
 import numpy as np
 
 from tether_ros.bags.analysis import read_topic
-from tether_ros.bags.reader import BagReader
+from tether_ros.bags.reader import BagReader, FileCheck
+from tether_ros.bags.recorded import completeness, recorded_scenario, released_body_name
 from tether_ros.bags.topics import EVENTS, RELEASED, STATE
+from tether_ros.convert import EVENT_KINDS
+from tether_ros.core.events import BOTH_ENDS
+from tether_ros.core.orbits import EARTH_RADIUS_M, MOON_ORBIT_RADIUS_M
 
-MOON_ORBIT_RADIUS_M = 3.844e8
-"""Mean radius of the Moon's orbit (Sun et al. Table 1), the yardstick for an outgoing apogee."""
-EARTH_RADIUS_M = 6.378137e6
-"""A released body whose perigee is below this returns to Earth."""
-
-_EVENT_KINDS = ("capture", "loss", "release")
+END_NAMES = {1: "end 1", 2: "end 2", BOTH_ENDS: "both ends"}
+"""PayloadEventReport.end in words: a group acting on both ends reports 3."""
 
 
 def _kilometres(metres: float) -> str:
     return "unbound" if not np.isfinite(metres) else f"{metres / 1e3:,.1f} km"
 
 
+def _truncated(reader: BagReader, checks: list[FileCheck]) -> list[str]:
+    """What can be said of a bag whose files do not end: which, and how much repair would recover."""
+    listed = reader.metadata.message_count
+    readable = sum(check.readable_messages for check in checks)
+    lines = [f"  INCOMPLETE: {check.describe()}" for check in checks if not check.complete]
+    lines.append(
+        f"  {readable:,} of the {listed:,} messages metadata.yaml lists are readable; "
+        f"`tether bag repair {reader.path}` makes them a valid bag to summarise"
+    )
+    return lines
+
+
 def summarise(bag: Path | str) -> str:
-    """Text summary of a recorded run."""
+    """Text summary of a recorded run; says when the recording is truncated or the run stopped short."""
     reader = BagReader(bag)
     topics = reader.topics
     lines = [f"bag {reader.path}: scenario {reader.scenario_name or '(unknown)'}"]
+    checks = reader.check_files()
+    if not all(check.complete for check in checks):
+        return "\n".join(lines + _truncated(reader, checks))
     state = read_topic(reader, STATE, ["step", "spin_rate", "com_offset", "total_energy"])
     if len(state):
         lines.append(
             f"  {int(state.column('step')[-1])} steps, {state.time_s[-1]:,.1f} s simulated; spin rate "
             f"{state.column('spin_rate')[0]:.7f} -> {state.column('spin_rate')[-1]:.7f} rad/s"
         )
+        reached = completeness(reader, float(state.time_s[-1]))
+        if not reached.complete:
+            lines.append(f"  {reached.describe()}")
     if EVENTS in topics and topics[EVENTS].message_count:
         events = read_topic(reader, EVENTS)
         lines.append("  events:")
         for index in range(len(events)):
             row = {name: events.column(name)[index] for name in events.columns}
             lines.append(
-                f"    t = {row['time']:10.3f} s  {_EVENT_KINDS[int(row['kind'])]:<8} {row['id']:<16} "
-                f"end {int(row['end'])}  mass {row['mass_change']:+9.2f} kg  spin "
+                f"    t = {row['time']:10.3f} s  {EVENT_KINDS[int(row['kind'])]:<8} {row['id']:<16} "
+                f"{END_NAMES[int(row['end'])]:<9}  mass {row['mass_change']:+9.2f} kg  spin "
                 f"{row['spin_rate_before']:.7f} -> {row['spin_rate_after']:.7f} rad/s  "
                 f"dissipated {row['energy_dissipated']:.3e} J"
             )
     if RELEASED in topics and topics[RELEASED].message_count:
         released = read_topic(reader, RELEASED)
         ids = released.column("id")
+        scenario = recorded_scenario(reader)
         lines.append("  released bodies (orbit at release):")
         for body_id in dict.fromkeys(ids.tolist()):
             first = int(np.flatnonzero(ids == body_id)[0])
             value = {name: released.column(name)[first] for name in released.columns}
+            name = released_body_name(scenario, body_id, int(value["end"]))
             apogee = float(value["orbit.apogee_radius"])
             perigee = float(value["orbit.perigee_radius"])
             fate = (
@@ -61,7 +81,7 @@ def summarise(bag: Path | str) -> str:
             if perigee < EARTH_RADIUS_M:
                 fate += "; perigee below Earth's surface: it returns to Earth"
             lines.append(
-                f"    {body_id:<12} {value['mass']:7.1f} kg  a {_kilometres(float(value['orbit.semi_major_axis']))}"
+                f"    {name:<12} {value['mass']:7.1f} kg  a {_kilometres(float(value['orbit.semi_major_axis']))}"
                 f"  e {value['orbit.eccentricity']:.5f}  r_p {_kilometres(perigee)}  r_a {_kilometres(apogee)}"
                 f"  C3 {value['orbit.c3'] / 1e6:+.3f} km^2/s^2  ({fate})"
             )

@@ -2,12 +2,13 @@
 
 None of these needs rclpy. Bad input (a missing directory, something that is not a bag, an
 unknown topic or field) is reported as one line naming the problem, with exit status 2;
-`compare` exits 1 when the bags differ by more than the tolerance.
+`compare` exits 1 when the bags differ by more than the tolerance, `plot` when it wrote no figure.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -20,10 +21,11 @@ from tether_ros.cli.errors import UsageError
 # pandas, and every `tether` call, `--help` included, builds this parser.
 if TYPE_CHECKING:
     from tether_ros.bags.compare import Comparison
-    from tether_ros.bags.reader import BagReader
+    from tether_ros.bags.reader import BagReader, FileCheck
 
 EXIT_OK = 0
 EXIT_DIFFERENT = 1
+EXIT_NOTHING_WRITTEN = 1
 NANOSECONDS_PER_SECOND = 1e9
 
 Verb = Callable[[argparse.Namespace], int]
@@ -49,13 +51,33 @@ def _qos_summary(reader: BagReader, topic: str) -> str:
     return ", ".join(sorted({f"{p.reliability}/{p.durability}" for p in profiles})) or "-"
 
 
+def _print_truncation(reader: BagReader, checks: list[FileCheck]) -> None:
+    """Say which files do not end, and what is readable of them against what metadata.yaml claims."""
+    meta = reader.metadata
+    readable = sum(check.readable_messages for check in checks)
+    ends = [check.readable_end_ns for check in checks if check.readable_messages]
+    readable_until_s = (max(ends, default=meta.starting_time_ns) - meta.starting_time_ns) / NANOSECONDS_PER_SECOND
+    for check in checks:
+        if not check.complete:
+            print(f"WARNING:   {check.describe()}")
+    print(
+        f"WARNING:   readable: {readable} messages over {readable_until_s:.3f} s; metadata.yaml claims "
+        f"{meta.message_count} messages over {meta.duration_ns / NANOSECONDS_PER_SECOND:.3f} s (below: listed, "
+        f"readable); `tether bag repair {reader.path}` keeps the readable part"
+    )
+
+
 def info(args: argparse.Namespace) -> int:
-    """Print files, time span, message counts per topic and the scenario of a bag."""
+    """Print files, time span, message counts per topic and the scenario of a bag; warn when a file does not end."""
     from tether_ros.bags.reader import BagReader
 
     reader = BagReader(args.bag)
     meta = reader.metadata
+    checks = reader.check_files()
+    truncated = not all(check.complete for check in checks)
     print(f"bag:       {reader.path}")
+    if truncated:
+        _print_truncation(reader, checks)
     print(f"storage:   {meta.storage_identifier}, metadata version {meta.version}, ros_distro {meta.ros_distro}")
     for item in meta.files:
         print(f"file:      {item.path} ({item.message_count} messages)")
@@ -67,10 +89,9 @@ def info(args: argparse.Namespace) -> int:
     type_width = max((len(t.type) for t in meta.topics), default=4)
     print("topics:")
     for topic in meta.topics:
-        print(
-            f"  {topic.name:<{width}}  {topic.type:<{type_width}}  {topic.message_count:>9}  "
-            f"{_qos_summary(reader, topic.name)}"
-        )
+        readable = sum(check.topic_counts.get(topic.name, 0) for check in checks)
+        counts = f"{topic.message_count:>9}" + (f"  {readable:>9}" if truncated else "")
+        print(f"  {topic.name:<{width}}  {topic.type:<{type_width}}  {counts}  {_qos_summary(reader, topic.name)}")
     if args.scenario:
         print("scenario YAML:")
         print(reader.scenario_text or "(none recorded)")
@@ -96,6 +117,9 @@ def plot(args: argparse.Namespace) -> int:
         print(path)
     for name, reason in result.skipped.items():
         print(f"skipped {name}: {reason}")
+    if not result.written:
+        print(f"tether bag plot: no figure written to {args.out_dir}: every one was skipped", file=sys.stderr)
+        return EXIT_NOTHING_WRITTEN
     return EXIT_OK
 
 

@@ -24,6 +24,12 @@ KEPLER_TOLERANCE = 1e-13
 KEPLER_MAX_ITERATIONS = 200
 """Newton-bisection iterations before giving up."""
 
+EARTH_RADIUS_M = 6.378137e6
+"""m, Earth's equatorial radius (WGS 84): a body whose orbit comes below it returns to Earth."""
+
+MOON_ORBIT_RADIUS_M = 3.844e8
+"""m, mean radius of the Moon's orbit (Sun et al. Table 1), the yardstick of a lunar transfer's apogee."""
+
 
 @dataclass(frozen=True)
 class OrbitElements:
