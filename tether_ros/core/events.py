@@ -6,6 +6,13 @@ coordinates (z's row and column drop out while it is held). This conserves linea
 angular momentum about Earth's centre, and never creates energy. A loss or release keeps ``q`` and
 ``qdot``; the departing mass leaves with its end's velocity plus an optional separation velocity
 (given by the departing body's own means: nothing recoils on the tether).
+
+Captures and end-stop contacts are solved for the jump ``D = qdot+ - qdot-``, whose right-hand side
+holds only relative velocities, with the mass matrix equilibrated first: in ``q`` coordinates (metres
+and radians) its condition number is 1e13 to 1e15, and a plain solve of it missed the impulse by up to
+2e-9 and the dissipated energy by up to 7e-5 of itself (issue 17). The dissipated energy is reported as
+the kinetic energy of the relative motion, a sum of squares: never negative, and without the
+cancellation of a difference of kinetic energies.
 """
 
 from __future__ import annotations
@@ -16,6 +23,7 @@ from dataclasses import dataclass, replace
 from enum import IntEnum
 
 import numpy as np
+import scipy.linalg
 
 from tether_ros.core.dynamics import kinetic_energy, mass_matrix
 from tether_ros.core.errors import EventRefusedError
@@ -134,8 +142,9 @@ class EventReport:
     com_velocity_normal_change: float
     """m/s, along the facility's outward local vertical."""
     energy_dissipated: float
-    """J; for a capture ``T- + sum m_p v_p^2 / 2 - T+`` (>= 0); for a release the kinetic energy not
-    carried away by the departing bodies (0 to rounding)."""
+    """J, >= 0; for a capture ``T- + sum m_p v_p^2 / 2 - T+``, computed without cancellation as the kinetic
+    energy of the relative motion (docs/events.md); for a release the kinetic energy not carried
+    away by the departing bodies (0 to rounding)."""
     com_orbit_before: OrbitElements
     com_orbit_after: OrbitElements
     released_body_id: str
@@ -153,6 +162,72 @@ class EventOutcome:
 
 
 RATE_NAMES = ("r_dot", "theta_dot", "psi_dot", "z_dot", "beta_dot")
+SPIN_ROW = np.array([0.0, 1.0, 1.0, 0.0, 0.0])
+"""``phi' = SPIN_ROW . qdot``: the rate the end bodies' spin inertia turns at."""
+Z_INDEX = 3
+"""Index of z in (R, theta, psi, z, beta)."""
+
+
+def solve_mass_matrix(matrix: FloatArray, rhs: FloatArray) -> FloatArray:
+    """``x`` with ``matrix @ x = rhs`` for a mass matrix, scaled to unit diagonal first.
+
+    Rows in N s and N m s, columns in m/s and rad/s: unscaled, the condition number is 1e13 to 1e15 and
+    a solve loses that many digits. The symmetric scaling ``S M S`` with ``S = diag(M)^-1/2`` keeps the
+    matrix positive definite; what is left is the coupling of the coordinates, whose condition number is
+    1 to about 30 for the tethers of the tests.
+    """
+    scale = 1.0 / np.sqrt(np.diag(matrix))
+    scaled = scipy.linalg.solve(matrix * np.outer(scale, scale), rhs * scale, assume_a="pos")
+    solution: FloatArray = scale * scaled
+    return solution
+
+
+def motion_energy(config: Configuration, coordinates: tuple[float, float, float, float, float],
+                  rates: FloatArray) -> float:  # fmt: skip
+    """J, kinetic energy of the rates ``(R', theta', psi', z', beta')`` at ``coordinates``, as a sum of squares.
+
+    The same quadratic form as :func:`~tether_ros.core.dynamics.kinetic_energy`, split by body so that no
+    term can cancel another: the facility and outrigger masses move with the facility, the carried mass
+    (tether and end bodies) with its own centre, plus its rotation about that centre and the spins.
+    """
+    r, _, psi, z, _ = coordinates
+    r_dot, theta_dot, psi_dot, z_dot, beta_dot = (float(rate) for rate in rates)
+    mass = config.mass
+    outrigger = config.model.outrigger
+    facility_mass = config.model.facility.mass + (0.0 if outrigger is None else outrigger.mass)
+    carried = mass.carried_mass
+    transverse = r * theta_dot
+    spin = theta_dot + psi_dot
+    cos_psi, sin_psi = math.cos(psi), math.sin(psi)
+    # Velocity of the carried centre along e and e_perp; its offset from the facility is S1(z) / m_b.
+    along = r_dot * cos_psi + transverse * sin_psi - z_dot
+    across = -r_dot * sin_psi + transverse * cos_psi + mass.first_moment_about_facility(z) / carried * spin
+    # Second moment about the carried centre (independent of z): S2 - S1^2 / m_b. It loses digits only as
+    # far as the carried mass is concentrated at one point, which the tether's own mass keeps it from.
+    central = mass.second_moment - mass.first_moment**2 / carried
+    energy = facility_mass * (r_dot * r_dot + transverse * transverse) + carried * (along * along + across * across)
+    energy += (central + mass.spin_inertia) * spin * spin + mass.outrigger_inertia * (theta_dot + beta_dot) ** 2
+    return 0.5 * energy
+
+
+@dataclass(frozen=True)
+class _Arrival:
+    """One captured payload as the impulse sees it."""
+
+    mass: float
+    spin_inertia: float
+    """kg m^2, its share of the end body's spin inertia; it arrives without spin."""
+    jacobian: FloatArray
+    """Of the end's position, active columns."""
+    relative_velocity: FloatArray
+    """m/s, ``v_p - J qdot-``: the payload's velocity relative to the end before the capture."""
+
+
+def _full(active: list[int], rates: FloatArray) -> FloatArray:
+    """Rates of all five coordinates from those of the active ones (held ones 0)."""
+    full = np.zeros(len(RATE_NAMES))
+    full[active] = rates
+    return full
 
 
 def _with_rates(state: MotionState, config: Configuration, rates: FloatArray) -> MotionState:
@@ -213,9 +288,10 @@ def apply_captures(
     """Capture one payload, or one at each end simultaneously (one impulse solve)."""
     _distinct_ends([capture.end for capture in captures])
     bodies = {1: config.end1, 2: config.end2}
-    impulse_terms = []
-    incoming_energy = 0.0
     active = StateLayout.of(config).active_indices
+    rates_before = np.array(state.rates)[active]
+    spin_row = SPIN_ROW[active]
+    arrivals: list[_Arrival] = []
     for capture in captures:
         body = bodies[capture.end]
         if body.payload_mass > 0.0 and not capture.add_mass:
@@ -224,18 +300,39 @@ def apply_captures(
             )
         velocity = payload_velocity(capture.velocity, config, state, capture.end)
         jacobian = material_point_jacobian(state, end_material_coordinate(config, capture.end))[:, active]
-        impulse_terms.append(capture.mass * jacobian.T @ velocity)
-        incoming_energy += 0.5 * capture.mass * float(velocity @ velocity)
+        spin_inertia = 0.5 * capture.mass * body.radius**2
+        arrivals.append(_Arrival(capture.mass, spin_inertia, jacobian, velocity - jacobian @ rates_before))
         bodies[capture.end] = replace(body, payload_mass=body.payload_mass + capture.mass)
     captured = replace(config, end1=bodies[1], end2=bodies[2])
-    rates_before = np.array(state.rates)[active]
-    momentum = mass_matrix(config, state.coordinates) @ rates_before + np.sum(impulse_terms, axis=0)
-    rates_after = np.linalg.solve(mass_matrix(captured, state.coordinates), momentum)
-    after = _with_rates(state, captured, rates_after)
-    dissipated = kinetic_energy(config, state) + incoming_energy - kinetic_energy(captured, after)
+    # M+ D = sum m_p J^T v_p - (M+ - M-) qdot-, and M+ - M- = sum m_p J^T J + I_p a a^T (a = SPIN_ROW).
+    spin_before = float(spin_row @ rates_before)
+    impulse = np.zeros(len(active))
+    for arrival in arrivals:
+        impulse += arrival.mass * arrival.jacobian.T @ arrival.relative_velocity
+        impulse -= arrival.spin_inertia * spin_before * spin_row
+    jump = solve_mass_matrix(mass_matrix(captured, state.coordinates), impulse)
+    after = _with_rates(state, captured, rates_before + jump)
     report = _report(event_id, EventKind.CAPTURE, [c.end for c in captures], (config, state), (captured, after),
-                     dissipated)  # fmt: skip
+                     _capture_dissipation(config, state, jump, arrivals, after.spin_rate))  # fmt: skip
     return EventOutcome(captured, after, report)
+
+
+def _capture_dissipation(
+    config: Configuration, state: MotionState, jump: FloatArray, arrivals: Sequence[_Arrival], spin_after: float
+) -> float:
+    """J, ``T- + sum m_p |v_p|^2 / 2 - T+`` of a plastic capture, as a sum of squares (no cancellation).
+
+    With the impulse equation it equals the kinetic energy of the jump ``D`` on the tether before the
+    capture, ``D^T M- D / 2``, plus each payload's ``m_p |v_p - v_end+|^2 / 2`` (``v_p - v_end+`` is its
+    relative velocity before minus ``J D``) and the spin it was given, ``I_p phi'+^2 / 2``.
+    """
+    active = StateLayout.of(config).active_indices
+    dissipated = motion_energy(config, state.coordinates, _full(active, jump))
+    for arrival in arrivals:
+        remaining = arrival.relative_velocity - arrival.jacobian @ jump
+        dissipated += 0.5 * arrival.mass * float(remaining @ remaining)
+        dissipated += 0.5 * arrival.spin_inertia * spin_after * spin_after
+    return dissipated
 
 
 def _lighter(body: EndBody, removed: float) -> EndBody:
@@ -281,15 +378,18 @@ def end_stop_impact(config: Configuration, state: MotionState) -> tuple[MotionSt
     """Perfectly plastic contact with an axial end stop: ``z' -> 0`` by an internal impulse along ``z``.
 
     Every other generalised momentum is kept, so linear and angular momentum are conserved. Returns
-    the state after the contact and the kinetic energy it dissipated [J].
+    the state after the contact and the kinetic energy it dissipated [J], that of the jump in rates
+    (the impulse does no work on the rates after, whose z' is 0).
     """
     if not config.model.axial_drive:
         raise EventRefusedError("axial_drive", "an end-stop contact needs the axial degree of freedom")
     active = StateLayout.of(config).active_indices
-    keep = [k for k, index in enumerate(active) if index != 3]
+    axial = active.index(Z_INDEX)
+    keep = [k for k in range(len(active)) if k != axial]
     matrix = mass_matrix(config, state.coordinates)
-    momentum = matrix @ np.array(state.rates)[active]
-    rates = np.zeros(len(active))
-    rates[keep] = np.linalg.solve(matrix[np.ix_(keep, keep)], momentum[keep])
-    after = _with_rates(state, config, rates)
-    return after, kinetic_energy(config, state) - kinetic_energy(config, after)
+    # The kept momenta do not change: M[keep, keep] D_keep + M[keep, z] D_z = 0 with D_z = -z'.
+    jump = np.zeros(len(active))
+    jump[axial] = -state.z_dot
+    jump[keep] = solve_mass_matrix(matrix[np.ix_(keep, keep)], matrix[keep, axial] * state.z_dot)
+    after = _with_rates(state, config, np.array(state.rates)[active] + jump)
+    return after, motion_energy(config, state.coordinates, _full(active, jump))
