@@ -10,7 +10,7 @@ from scipy.integrate import solve_ivp
 
 from tether_ros.core.constants import MU_EARTH_M3PS2
 from tether_ros.core.errors import StateValueError
-from tether_ros.core.orbits import elements_from_state, propagate_kepler, state_from_elements
+from tether_ros.core.orbits import elements_from_state, propagate_kepler, sample_conic, state_from_elements
 
 MU = MU_EARTH_M3PS2
 
@@ -74,3 +74,40 @@ def test_kepler_propagation_over_many_periods_returns_to_the_start() -> None:
 def test_a_state_at_earths_centre_is_refused() -> None:
     with pytest.raises(StateValueError, match="position"):
         elements_from_state(MU, np.zeros(2), np.ones(2))
+
+
+@pytest.mark.parametrize("eccentricity", [0.0, 0.3, 0.96554])
+def test_a_sampled_bound_conic_starts_at_the_body_and_closes_after_one_revolution(eccentricity: float) -> None:
+    perigee, omega, nu = 6.738e6, 0.7, 2.5
+    position, velocity = state_from_elements(MU_EARTH_M3PS2, perigee, eccentricity, omega, nu)
+    points = sample_conic(perigee, eccentricity, omega, nu, 3601)  # 0.1 deg: apogee of e = 0.97 to 1e-5
+    np.testing.assert_allclose(points[0], position, rtol=0, atol=1e-6 * perigee)
+    np.testing.assert_allclose(points[-1], position, rtol=0, atol=1e-6 * perigee)
+    elements = elements_from_state(MU_EARTH_M3PS2, position, velocity)
+    radii = np.hypot(points[:, 0], points[:, 1])
+    assert radii.min() == pytest.approx(elements.perigee_radius, rel=1e-4)
+    assert radii.max() == pytest.approx(elements.apogee_radius, rel=1e-4)
+
+
+def test_a_sampled_conic_follows_the_motion_of_the_body() -> None:
+    perigee, eccentricity, omega = 7.0e6, 0.2, 0.0
+    position, velocity = state_from_elements(MU_EARTH_M3PS2, perigee, eccentricity, omega, 0.0)
+    ahead, _ = propagate_kepler(MU_EARTH_M3PS2, position, velocity, 60.0)
+    points = sample_conic(perigee, eccentricity, omega, 0.0, 3601)
+    assert float(np.min(np.hypot(*(points - ahead).T))) < 1e-3 * perigee, "the path passes where the body goes"
+    retrograde = sample_conic(perigee, eccentricity, omega, 0.0, 3601, prograde=False)
+    np.testing.assert_allclose(retrograde[:, 1], -points[:, 1], rtol=0, atol=1e-6)
+
+
+def test_a_sampled_hyperbola_stops_short_of_its_asymptote() -> None:
+    perigee, eccentricity = 6.7e6, 1.5
+    points = sample_conic(perigee, eccentricity, 0.0, 0.0, 500)
+    radii = np.hypot(points[:, 0], points[:, 1])
+    assert np.all(np.isfinite(radii))
+    assert np.all(np.diff(radii) > 0.0), "an outgoing branch only recedes"
+    assert radii[-1] > 1e3 * perigee
+
+
+def test_sampling_a_conic_from_beyond_its_asymptote_is_refused() -> None:
+    with pytest.raises(StateValueError, match="asymptote"):
+        sample_conic(6.7e6, 1.5, 0.0, math.acos(-1.0 / 1.5) + 0.01, 10)

@@ -222,3 +222,39 @@ def propagate_kepler(
     g_dot = 1.0 - anomaly * anomaly / new_radius * c_value
     f_dot = root_mu / (new_radius * radius) * (inverse_axis * anomaly**3 * s_value - anomaly)
     return new_position, f_dot * position + g_dot * velocity
+
+
+ASYMPTOTE_MARGIN = 1e-3
+"""rad; an unbound conic is sampled up to this short of its asymptote, where the radius is still finite."""
+
+
+def sample_conic(
+    perigee_radius: float,
+    eccentricity: float,
+    argument_of_perigee: float,
+    true_anomaly: float,
+    count: int,
+    prograde: bool = True,
+) -> FloatArray:
+    """Positions [m], shape ``(count, 2)``, along a conic from the body at ``true_anomaly`` onwards.
+
+    A bound orbit is sampled for one whole revolution, back to the start; an unbound one to just short
+    of its outgoing asymptote. Points are evenly spaced in true anomaly, so the perigee is well drawn.
+    """
+    require_positive("perigee_radius", perigee_radius, StateValueError)
+    require_non_negative("eccentricity", eccentricity, StateValueError)
+    require_finite("argument_of_perigee", argument_of_perigee, StateValueError)
+    require_finite("true_anomaly", true_anomaly, StateValueError)
+    if count < 2:
+        raise StateValueError("count", count, "must be at least 2")
+    start = math.remainder(true_anomaly, 2.0 * math.pi)  # in (-pi, pi]: an outgoing hyperbola has start > 0
+    if eccentricity < 1.0:
+        end = start + 2.0 * math.pi
+    else:
+        end = math.acos(-1.0 / eccentricity) - ASYMPTOTE_MARGIN
+        if not start < end:
+            raise StateValueError("true_anomaly", true_anomaly, "is beyond the asymptote of this unbound orbit")
+    anomalies = np.linspace(start, end, count)
+    radii = perigee_radius * (1.0 + eccentricity) / (1.0 + eccentricity * np.cos(anomalies))
+    angles = argument_of_perigee + (1.0 if prograde else -1.0) * anomalies
+    return np.column_stack((radii * np.cos(angles), radii * np.sin(angles)))
