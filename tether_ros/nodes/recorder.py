@@ -19,7 +19,7 @@ import importlib
 import signal
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from types import FrameType
@@ -54,6 +54,95 @@ DRAIN_LIMIT_S = 2.0  # after a stop request, take queued messages for at most th
 
 def default_output() -> str:
     return f"bags/recording_{time.strftime('%Y_%m_%d-%H_%M_%S')}"
+
+
+@dataclass(frozen=True)
+class RecorderParameter:
+    """One read-only parameter of the node, as declared and as ``--help`` and docs/bags.md list it."""
+
+    name: str
+    default: Any  # a tuple for a string array
+    description: str
+    shown_default: str | None = None  # what the default means, when its value does not say
+    integer_range: tuple[int, int] | None = None
+    floating_point_range: tuple[float, float] | None = None
+
+    @property
+    def help_text(self) -> str:
+        shown = self.shown_default if self.shown_default is not None else str(self.default)
+        return f"{self.description} (default: {shown})"
+
+    def descriptor(self) -> ParameterDescriptor:
+        limits: dict[str, Any] = {}
+        if self.integer_range is not None:
+            limits["integer_range"] = [IntegerRange(from_value=self.integer_range[0], to_value=self.integer_range[1])]
+        if self.floating_point_range is not None:
+            low, high = self.floating_point_range
+            limits["floating_point_range"] = [FloatingPointRange(from_value=low, to_value=high)]
+        return ParameterDescriptor(description=self.help_text, read_only=True, **limits)
+
+
+NON_NEGATIVE_S = (0.0, 1e9)
+PARAMETERS: dict[str, RecorderParameter] = {
+    parameter.name: parameter
+    for parameter in (
+        RecorderParameter(
+            "output", "", "bag directory to create; never overwritten", shown_default="bags/recording_<date-time>"
+        ),
+        RecorderParameter("topics", (), "topics to record", shown_default="every topic"),
+        RecorderParameter(
+            "exclude", tuple(DEFAULT_EXCLUDED), "topics never recorded", shown_default=", ".join(DEFAULT_EXCLUDED)
+        ),
+        RecorderParameter(
+            "time_source", "clock", "log time: clock (the latest /clock received) or system (the wall clock)"
+        ),
+        RecorderParameter("compression", "none", f"chunk compression: {' or '.join(COMPRESSIONS)}"),
+        RecorderParameter(
+            "chunk_size_bytes",
+            DEFAULT_CHUNK_SIZE_BYTES,
+            "MCAP chunk size; at most one chunk is lost if the recorder is killed",
+            integer_range=(1, 2**31 - 1),
+        ),
+        RecorderParameter(
+            "max_file_size_bytes",
+            0,
+            "split the bag into files of about this size, 0 for one file",
+            integer_range=(0, 2**62),
+        ),
+        RecorderParameter(
+            "max_file_duration_s",
+            0.0,
+            "split the bag into files of this much log time, 0 for one file",
+            floating_point_range=NON_NEGATIVE_S,
+        ),
+        RecorderParameter(
+            "queue_depth",
+            1000,
+            "subscription depth (keep last): messages held while the recorder is busy",
+            integer_range=(1, 1_000_000),
+        ),
+        RecorderParameter(
+            "flush_period_s",
+            1.0,
+            "write the chunk in progress at least this often (the most a killed recorder loses), 0 for when full",
+            floating_point_range=NON_NEGATIVE_S,
+        ),
+        RecorderParameter(
+            "discovery_period_s", 0.2, "how often to look for new topics", floating_point_range=(0.01, 60.0)
+        ),
+        RecorderParameter(
+            "scenario_name", "", "name of the scenario, stored in the bag's custom_data", shown_default="none"
+        ),
+        RecorderParameter(
+            "scenario_file",
+            "",
+            "scenario YAML file whose text is stored in the bag's custom_data",
+            shown_default="none",
+        ),
+    )
+}
+"""Every parameter of the recorder: the node declares these, and ``--help`` lists them."""
+HELP_PARAMETERS = tuple((parameter.name, parameter.help_text) for parameter in PARAMETERS.values())
 
 
 def message_class(type_name: str) -> type | None:
@@ -101,14 +190,15 @@ class Recorder(Node):
         self.get_logger().info(f"recording into {self.settings.output}")
 
     # ------------------------------------------------------------------ parameters
-    def _declare(self, name: str, default: Any, description: str, **limits: Any) -> Any:
-        descriptor = ParameterDescriptor(description=description, read_only=True, **limits)
-        return self.declare_parameter(name, default, descriptor).value
-
-    def _declare_list(self, name: str, default: Sequence[str], description: str) -> tuple[str, ...]:
-        descriptor = ParameterDescriptor(description=description, read_only=True)
-        if default:
-            return tuple(self.declare_parameter(name, list(default), descriptor).value)
+    def _declare(self, name: str) -> Any:
+        """Declare parameter `name` of PARAMETERS and return its value (a tuple for a string array)."""
+        parameter = PARAMETERS[name]
+        descriptor = parameter.descriptor()
+        if not isinstance(parameter.default, tuple):
+            return self.declare_parameter(name, parameter.default, descriptor).value
+        if parameter.default:
+            return tuple(self.declare_parameter(name, list(parameter.default), descriptor).value)
+        # An empty list has no type of its own: declare the type, and read "not set" as empty.
         self.declare_parameter(name, Parameter.Type.STRING_ARRAY, descriptor)
         try:
             return tuple(self.get_parameter(name).value)
@@ -116,68 +206,32 @@ class Recorder(Node):
             return ()
 
     def _declare_settings(self) -> RecorderSettings:
-        non_negative = [FloatingPointRange(from_value=0.0, to_value=1e9)]
-        output = self._declare("output", "", "bag directory to create (default: bags/recording_<date-time>)")
-        topics = self._declare_list("topics", (), "topics to record (default: every topic)")
-        exclude = self._declare_list("exclude", DEFAULT_EXCLUDED, "topics never recorded")
-        time_source = self._declare(
-            "time_source", "clock", "log time: 'clock' (latest /clock received) or 'system' (wall clock)"
-        )
+        output = self._declare("output")
+        topics = self._declare("topics")
+        exclude = self._declare("exclude")
+        time_source = self._declare("time_source")
         if time_source not in TIME_SOURCES:
             raise BagError(f"parameter time_source must be one of {', '.join(TIME_SOURCES)}, got {time_source!r}")
         writer = WriterOptions(
-            chunk_size_bytes=self._declare(
-                "chunk_size_bytes",
-                DEFAULT_CHUNK_SIZE_BYTES,
-                "MCAP chunk size; at most one chunk is lost if the recorder is killed",
-                integer_range=[IntegerRange(from_value=1, to_value=2**31 - 1)],
-            ),
-            compression=self._declare("compression", "none", f"chunk compression: {', '.join(COMPRESSIONS)}"),
-            max_file_size_bytes=self._declare(
-                "max_file_size_bytes",
-                0,
-                "split into a new file at this size (0: no split)",
-                integer_range=[IntegerRange(from_value=0, to_value=2**62)],
-            ),
-            max_file_duration_ns=round(
-                self._declare(
-                    "max_file_duration_s",
-                    0.0,
-                    "split into a new file after this much log time (0: no split)",
-                    floating_point_range=non_negative,
-                )
-                * NANOSECONDS_PER_SECOND
-            ),
+            chunk_size_bytes=self._declare("chunk_size_bytes"),
+            compression=self._declare("compression"),
+            max_file_size_bytes=self._declare("max_file_size_bytes"),
+            max_file_duration_ns=round(self._declare("max_file_duration_s") * NANOSECONDS_PER_SECOND),
         )
         return RecorderSettings(
             output=Path(output or default_output()),
             topics=topics,
             exclude=exclude,
             time_source=time_source,
-            queue_depth=self._declare(
-                "queue_depth",
-                1000,
-                "subscription depth (keep last): messages held while the recorder is busy",
-                integer_range=[IntegerRange(from_value=1, to_value=1_000_000)],
-            ),
-            discovery_period_s=self._declare(
-                "discovery_period_s",
-                0.2,
-                "how often to look for new topics",
-                floating_point_range=[FloatingPointRange(from_value=0.01, to_value=60.0)],
-            ),
-            flush_period_s=self._declare(
-                "flush_period_s",
-                1.0,
-                "write the chunk in progress at least this often (0: only when full)",
-                floating_point_range=non_negative,
-            ),
+            queue_depth=self._declare("queue_depth"),
+            discovery_period_s=self._declare("discovery_period_s"),
+            flush_period_s=self._declare("flush_period_s"),
             writer=writer,
         )
 
     def _store_scenario(self) -> None:
-        name = self._declare("scenario_name", "", "name of the scenario, stored in the bag's custom_data")
-        path = self._declare("scenario_file", "", "scenario YAML file whose text is stored in custom_data")
+        name = self._declare("scenario_name")
+        path = self._declare("scenario_file")
         if name:
             self._writer.set_custom_data(SCENARIO_NAME_KEY, name)
         if path:
@@ -250,18 +304,6 @@ class Recorder(Node):
     def close(self) -> None:
         metadata = self._writer.close()
         self.get_logger().info(f"closed {self.settings.output}: {metadata.message_count} messages")
-
-
-HELP_PARAMETERS = (
-    ("output", "bag directory to create (default: bags/recording_<date-time>); never overwritten"),
-    ("topics", "topics to record (default: every topic)"),
-    ("exclude", "topics never recorded (default: /rosout, /parameter_events)"),
-    ("compression", "chunk compression: none or zstd"),
-    ("max_file_size_bytes", "split the bag into files of about this size (0: one file)"),
-    ("max_file_duration_s", "split the bag into files of this simulated duration (0: one file)"),
-    ("scenario_name", "name of the scenario, stored in the bag's custom_data"),
-    ("scenario_file", "scenario YAML whose text is stored in the bag's custom_data"),
-)
 
 
 def main(args: list[str] | None = None) -> int:
