@@ -9,42 +9,21 @@ import time
 from pathlib import Path
 
 import pytest
-from mcap.reader import make_reader
 
 from tether_ros import topics
 from tether_ros.bags.analysis import read_topic
-from tether_ros.bags.errors import BagError
 from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.bags.reader import BagReader
 from tether_ros.core.scenario import Time, load_scenario, scenario_to_yaml
 
-SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
-RUN_TIMEOUT_S = 90.0
-
-
-def short_scenario(directory: Path, name: str = "s6_loss_circular_50", duration_s: float = 40.0) -> Path:
-    scenario = load_scenario(SCENARIOS / f"{name}.yaml").model_copy(update={"duration": duration_s})
-    path = directory / f"{name}.yaml"
-    path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
-    return path
-
-
-def tether(*arguments: str, environment: dict[str, str]) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "tether_ros.cli.main", *arguments],
-        env=environment,
-        capture_output=True,
-        text=True,
-        timeout=RUN_TIMEOUT_S,
-        check=False,
-    )
-
-
-def state_messages(bag: Path) -> list[bytes]:
-    """Raw CDR of every /tether/state message, in file order."""
-    (mcap_file,) = bag.glob("*.mcap")
-    with mcap_file.open("rb") as stream:
-        return [message.data for _, channel, message in make_reader(stream).iter_messages(topics=[topics.STATE.name])]
+from tests.ros.sim_runs import (
+    RUN_TIMEOUT_S,
+    SCENARIOS,
+    recorded_states,
+    short_scenario,
+    state_messages,
+    tether,
+)
 
 
 def test_a_run_through_every_process_records_the_whole_scenario(
@@ -82,13 +61,6 @@ def test_two_lockstep_runs_and_a_headless_run_record_identical_states(
     assert len(first) == 41
     assert state_messages(tmp_path / "second") == first
     assert state_messages(tmp_path / "headless") == first
-
-
-def recorded_states(bag: Path) -> int:
-    try:
-        return BagReader(bag).topic(topics.STATE.name).message_count
-    except BagError:
-        return 0
 
 
 def test_a_node_that_dies_mid_run_is_named_and_the_bag_still_reads(

@@ -231,9 +231,9 @@ def end_stop_description(run: Run) -> str:
     z_max = run.configuration.model.limits.z_max
     side = "end-1" if run.end_stop_side > 0 else "end-2"
     return (
-        f"the facility reached the axial end stop at t = {run.state.time:,.3f} s (step {run.step}) on the {side} "
-        f"side, z = {run.state.z:+,.3f} m against z_max = {z_max:,.3f} m; the simulator does not integrate past "
-        f"an end stop. To stay clear of it, add axial_reset to controller.modes (it holds the facility at the "
+        f"the facility reached the axial end stop at t = {run.state.time:,.3f} s (during step {run.step}) on the "
+        f"{side} side, z = {run.state.z:+,.3f} m against z_max = {z_max:,.3f} m; the simulator does not integrate "
+        f"past an end stop. To stay clear of it, add axial_reset to controller.modes (it holds the facility at the "
         f"centre of mass), lower controller.axial_force, or raise actuators.z_max (it must stay below "
         f"tether.half_length = {run.configuration.half_length:,.1f} m)"
     )

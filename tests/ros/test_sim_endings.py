@@ -1,0 +1,115 @@
+"""How a `tether sim` run ends when it does not complete: an end stop, a signal, the runner killed."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tether_ros import topics
+from tether_ros.bags.analysis import read_topic
+from tether_ros.bags.reader import BagReader
+
+from tests.ros.sim_runs import RUN_TIMEOUT_S, scenario_variant, short_scenario, start_tether, tether, wait_for_states
+
+NODE_EXIT_TIMEOUT_S = 30.0
+
+
+def end_stop_scenario(directory: Path) -> Path:
+    """S6's system pushed by a constant axial force into an end stop 200 m out, about 14 s in."""
+
+    def push(document: dict[str, Any]) -> None:
+        document.update(duration=300.0, events=[])
+        document["controller"]["axial_force"] = 6250.0
+        del document["controller"]["on_event"]
+        document["actuators"]["z_max"] = 200.0
+
+    return scenario_variant(directory, "s6_loss_circular_50", "end_stop.yaml", push)
+
+
+@pytest.mark.parametrize("runner", ["dds", "headless"])
+def test_an_end_stop_is_told_as_such_with_when_where_and_what_to_change(
+    tmp_path: Path, ros_environment: dict[str, str], runner: str
+) -> None:
+    arguments = ["sim", str(end_stop_scenario(tmp_path)), "-o", str(tmp_path / "bag"), "-q"]
+    result = tether(*arguments, *(["--headless"] if runner == "headless" else []), environment=ros_environment)
+    assert result.returncode == 1
+    assert "the run ended early: the facility reached the axial end stop at t = 14." in result.stderr
+    assert "on the end-1 side, z = +200.000 m against z_max = 200.000 m" in result.stderr
+    assert "add axial_reset to controller.modes" in result.stderr
+    assert "exited with status" not in result.stderr
+    assert "Traceback" not in result.stderr
+    assert len(read_topic(tmp_path / "bag", topics.STATE.name)) == 16
+
+
+def test_ctrl_c_stops_the_run_with_one_line_and_the_bag_closed(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario = short_scenario(tmp_path, duration_s=3000.0)
+    runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), environment=ros_environment,
+                          new_session=True)  # fmt: skip
+    wait_for_states(tmp_path / "bag", 10, runner)
+    os.killpg(runner.pid, signal.SIGINT)  # what a terminal does: the signal goes to the whole foreground group
+    time.sleep(0.3)
+    os.killpg(runner.pid, signal.SIGINT)  # an impatient second Ctrl-C changes nothing
+    _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
+    assert runner.returncode == 130, stderr
+    assert "tether sim: interrupted (SIGINT) at t = " in stderr
+    assert f"the bag {tmp_path / 'bag'} is closed" in stderr
+    assert "Traceback" not in stderr
+    assert "Exception ignored" not in stderr
+    states = read_topic(tmp_path / "bag", topics.STATE.name)
+    assert 10 <= len(states) < 3001
+    assert list(states.column("step")) == list(range(len(states)))
+
+
+def test_a_headless_run_ended_by_sigterm_says_so_and_closes_its_bag(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    def long_run(document: dict[str, Any]) -> None:
+        document.update(duration=1.0e7, control_step=1.0)
+
+    scenario = scenario_variant(tmp_path, "s1_hanging", "long.yaml", long_run)
+    runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "--headless", "-q",
+                          environment=ros_environment)  # fmt: skip
+    deadline = time.monotonic() + RUN_TIMEOUT_S
+    while not list((tmp_path / "bag").glob("*.mcap")):
+        assert time.monotonic() < deadline, "the run never started"
+        time.sleep(0.1)
+    time.sleep(1.0)
+    runner.send_signal(signal.SIGTERM)
+    _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
+    assert runner.returncode == 130, stderr
+    assert "tether sim: interrupted at t = " in stderr
+    assert f"the bag {tmp_path / 'bag'} is closed" in stderr
+    reader = BagReader(tmp_path / "bag")
+    assert reader.topic(topics.STATE.name).message_count > 1
+    assert reader.metadata.custom_data["tether_ros.status"] == "interrupted"
+
+
+def node_processes_of(scenario: Path) -> list[str]:
+    found = subprocess.run(["pgrep", "-f", f"scenario:={scenario}"], capture_output=True, text=True, check=False)
+    return found.stdout.split()
+
+
+def test_the_nodes_end_with_their_runner_even_when_it_is_killed_and_the_bag_is_closed(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario = short_scenario(tmp_path, duration_s=3000.0)
+    runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), environment=ros_environment)
+    wait_for_states(tmp_path / "bag", 10, runner)
+    runner.kill()
+    runner.communicate(timeout=RUN_TIMEOUT_S)
+    deadline = time.monotonic() + NODE_EXIT_TIMEOUT_S
+    while node_processes_of(scenario) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert node_processes_of(scenario) == []
+    recorder_left = subprocess.run(["pgrep", "-f", f"output:={tmp_path / 'bag'}"], capture_output=True, check=False)
+    assert recorder_left.returncode == 1, "the recorder outlived its runner"
+    states = read_topic(tmp_path / "bag", topics.STATE.name)
+    assert len(states) >= 10

@@ -1,0 +1,46 @@
+"""What the runner asks of the nodes: subscriber counts per topic, and their TOPIC=N parameter entries."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from tether_ros.core.scenario import Record, load_scenario
+from tether_ros.runner.processes import subscriber_counts
+from tether_ros.runner.protocol import parse_subscriber_entries, subscriber_entries
+
+SCENARIO = load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "s3_motorised_circular.yaml")
+
+
+def test_every_recorded_topic_waits_for_the_recorder_and_the_state_also_for_the_controller() -> None:
+    counts, command = subscriber_counts(SCENARIO, ())
+    assert counts == {
+        "/clock": 1, "/tether/state": 2, "/tether/orbit": 1, "/tether/events": 1, "/tether/released": 1,
+        "/tether/markers": 1,
+    }  # fmt: skip
+    assert command == 2
+
+
+def test_a_topic_left_out_of_the_recording_waits_for_no_recorder() -> None:
+    scenario = SCENARIO.model_copy(update={"record": Record(topics=["/tether/state", "/tether/events"])})
+    counts, command = subscriber_counts(scenario, ())
+    assert subscriber_entries(counts) == ["/tether/state=2", "/tether/events=1"]
+    assert command == 1
+
+
+def test_each_wait_for_adds_one_subscriber_to_its_topic() -> None:
+    counts, command = subscriber_counts(SCENARIO, ("/tether/state", "/tether/state", "/tether/command"))
+    assert counts["/tether/state"] == 4
+    assert command == 3
+
+
+def test_subscriber_entries_read_back_as_they_were_written() -> None:
+    counts = {"/tether/state": 2, "/tether/orbit": 1}
+    assert parse_subscriber_entries(subscriber_entries(counts)) == counts
+
+
+@pytest.mark.parametrize("entry", ["/tether/state", "tether/state=1", "/tether/state=two", "/tether/state=-1"])
+def test_a_malformed_subscriber_entry_is_refused_and_named(entry: str) -> None:
+    with pytest.raises(ValueError, match=f"'{entry}' is not TOPIC=COUNT"):
+        parse_subscriber_entries([entry])
