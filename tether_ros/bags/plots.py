@@ -1,32 +1,77 @@
 """The standard figures of a run, as PNG files (matplotlib's object API, no pyplot state).
 
-Every time plot carries the applied payload events (``/tether/events``) as dashed lines. A
-figure whose topic is not in the bag is skipped with the reason, not an error.
+Every time plot carries the applied payload events (``/tether/events``) as dashed lines. A figure
+whose topic is not in the bag, or whose every signal is identically zero, is skipped with the reason,
+not an error. What the figures promise a reader, and where each rule lives:
+
+- tick labels show values whole, never as an offset (``1e-7+2.1254e-1``): :data:`STYLE`;
+- a quantity far from 1 takes an SI prefix (GJ, kN) rather than a ``1e11`` multiplier: :func:`unit_scale`;
+- a panel whose signals are identically zero is left out, and named under the figure: :func:`_drawn_panels`;
+- a signal below :data:`NOISE_FLOOR` of its panel's reference scale is rounding, drawn flat and labelled so;
+- curves of one panel differ in style, the first widest and underneath, so equal curves stay visible, and
+  the legend says when one equals another: :data:`SERIES_STYLES`;
+- released bodies carry the scenario's names for them and their whole conic, out to the Moon's orbit.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import math
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import Any
 
+import matplotlib
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
+from tether_ros.core.orbits import EARTH_RADIUS_M, MOON_ORBIT_RADIUS_M, sample_conic
+
 from . import topics
 from .analysis import TopicTable, read_topic
 from .errors import BagError
 from .reader import BagReader
+from .recorded import recorded_scenario, released_body_name
 
-EARTH_RADIUS_M = 6_371_000.0
 METRES_PER_KM = 1_000.0
 FIGURE_SIZE_IN = (10.0, 7.5)
+ORBIT_FIGURE_SIZE_IN = (15.0, 7.5)
 DPI = 110
 SECONDS_PER = {"s": 1.0, "min": 60.0, "h": 3600.0}
 EVENT_COLOUR = "tab:red"
+MOON_COLOUR = "0.45"
+
+STYLE: dict[str, Any] = {"axes.formatter.useoffset": False}
+"""matplotlib settings of every figure: no offset notation on any axis."""
+
+NOISE_FLOOR = 1e-9
+"""A signal whose every value is below this fraction of its panel's reference scale is rounding, not motion."""
+
+SERIES_STYLES = (("-", 2.6), ("--", 1.5), (":", 1.8), ("-.", 1.3))
+"""(line style, width) of the 1st, 2nd, ... curve of a panel: the first widest, drawn underneath."""
+
+PLAIN_MAGNITUDES = (1e-3, 1e5)
+"""A panel whose largest value lies in this range is shown in its own unit; outside it the unit takes a prefix."""
+SI_PREFIXES = {-12: "p", -9: "n", -6: "µ", -3: "m", 3: "k", 6: "M", 9: "G", 12: "T", 15: "P"}
+PREFIXABLE_UNITS = frozenset({"J", "N", "N m", "Pa", "m", "rad", "rad/s", "W"})
+"""Units an SI prefix reads well on; any other is scaled by a power of ten written out (10^9 kg m²/s)."""
+
+EVENT_CLUSTER_FRACTION = 0.02
+"""Events closer than this fraction of the time axis (or of the orbit view) share one label."""
+EVENT_LABEL_OFFSET_PT = 3.0
+
+CONIC_SAMPLES = 4000
+CONIC_MAX_RADIUS_M = 1.5 * MOON_ORBIT_RADIUS_M
+"""An unbound released body is drawn out to this distance."""
+CONIC_COLOURS = ("tab:green", "tab:purple", "tab:brown", "tab:olive", "tab:cyan", "tab:pink")
+"""Released bodies' colours: none is the events' red or the tracks' blue and orange."""
+NEAR_VIEW_MARGIN = 1.15
+WIDE_VIEW_FACTOR = 3.0
+"""A released conic reaching beyond this many times the near view's extent gets the wide view beside it."""
 
 
 @dataclass(frozen=True)
@@ -35,12 +80,31 @@ class PlotResult:
     skipped: dict[str, str]  # figure name -> why
 
 
-class MissingTopicError(Exception):
-    """A figure needs a topic that the bag does not have (the figure is skipped)."""
+class SkippedFigureError(Exception):
+    """A figure has nothing to show (it is skipped with this reason, not an error)."""
+
+
+class MissingTopicError(SkippedFigureError):
+    """A figure needs a topic that the bag does not have."""
+
+
+class AllZeroError(SkippedFigureError):
+    """Every signal of a figure is identically zero."""
 
 
 class UnknownFigureError(BagError):
     """A figure name is not one of :data:`FIGURES`."""
+
+
+@contextmanager
+def plot_style() -> Iterator[None]:
+    """:data:`STYLE` in force while figures and their axes are made and saved."""
+    with matplotlib.rc_context(STYLE):  # type: ignore[arg-type]  # its stubs list every key as a Literal
+        yield
+
+
+def _new_figure(size: tuple[float, float] = FIGURE_SIZE_IN) -> Figure:
+    return Figure(figsize=size, dpi=DPI, layout="constrained")
 
 
 @dataclass
@@ -48,10 +112,12 @@ class RunData:
     """The topics of one bag, loaded on first use."""
 
     reader: BagReader
+    zero_panels: bool = False
+    """Draw panels whose signals are identically zero (left out otherwise)."""
     _tables: dict[str, TopicTable] = field(default_factory=dict)
 
     def table(self, topic: str) -> TopicTable:
-        if topic not in self.reader.topics or self.reader.topics[topic].message_count == 0:
+        if not self.has(topic):
             raise MissingTopicError(f"the bag has no {topic} messages")
         if topic not in self._tables:
             self._tables[topic] = read_topic(self.reader, topic)
@@ -70,86 +136,195 @@ class RunData:
 
     @cached_property
     def events(self) -> list[tuple[float, str]]:
-        """(time in the plot unit, label) of each applied event."""
+        """(time in s, id) of each applied event, in time order."""
         if not self.has(topics.EVENTS):
             return []
         table = self.table(topics.EVENTS)
-        return [(float(t), str(label)) for t, label in zip(self.t(table), table.column("id"), strict=True)]
+        return sorted((float(t), str(label)) for t, label in zip(table.time_s, table.column("id"), strict=True))
+
+    @cached_property
+    def duration_s(self) -> float:
+        return max(self.reader.metadata.duration_ns / 1e9, 1e-9)
+
+
+# --- units, zeros and rounding ------------------------------------------------------------------------
+
+
+def unit_scale(unit: str, peak: float) -> tuple[float, str]:
+    """(factor, unit label) that bring a panel whose largest magnitude is ``peak`` near 1 to 1000."""
+    low, high = PLAIN_MAGNITUDES
+    if not math.isfinite(peak) or peak == 0.0 or low <= peak < high:
+        return 1.0, unit
+    exponent = 3 * math.floor(math.log10(peak) / 3)
+    if unit in PREFIXABLE_UNITS and exponent in SI_PREFIXES:
+        return 10.0**-exponent, f"{SI_PREFIXES[exponent]}{unit}"
+    return 10.0**-exponent, f"$10^{{{exponent}}}$ {unit}".rstrip()
+
+
+@dataclass(frozen=True)
+class Series:
+    """One curve: a column of a table, its legend, and the factor from the field's unit to the panel's."""
+
+    table: TopicTable
+    column: str
+    legend: str
+    scale: float = 1.0
+
+    @cached_property
+    def values(self) -> NDArray[np.float64]:
+        return np.asarray(self.table.column(self.column), dtype=np.float64) * self.scale
+
+
+@dataclass(frozen=True)
+class Panel:
+    """One axes of a time plot: a quantity in a unit, its curves, and the scale its rounding is measured on."""
+
+    quantity: str
+    unit: str
+    series: Sequence[Series]
+    reference: float | None = None
+    """A magnitude of the quantity in the panel's unit (say the tether's half-length for an offset along it)."""
+
+    @property
+    def label(self) -> str:
+        return f"{self.quantity} ({self.unit})" if self.unit else self.quantity
+
+    @property
+    def peak(self) -> float:
+        return max((float(np.max(np.abs(s.values), initial=0.0)) for s in self.series), default=0.0)
+
+    @property
+    def is_zero(self) -> bool:
+        return self.peak == 0.0
+
+    @property
+    def is_rounding(self) -> bool:
+        return self.reference is not None and 0.0 < self.peak <= NOISE_FLOOR * self.reference
+
+
+def _equal_to_rounding(a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+    if a.shape != b.shape:
+        return False
+    scale = max(float(np.max(np.abs(a), initial=0.0)), float(np.max(np.abs(b), initial=0.0)))
+    return float(np.max(np.abs(a - b), initial=0.0)) <= NOISE_FLOOR * scale
+
+
+def _legend(series: Series, earlier: Sequence[Series]) -> str:
+    same = next((other for other in earlier if _equal_to_rounding(series.values, other.values)), None)
+    return series.legend if same is None else f"{series.legend} (= {same.legend})"
+
+
+def _draw_rounding(axes: Axes, data: RunData, panel: Panel) -> None:
+    """A rounding-level signal as the flat line it is, with a note of how small it was."""
+    assert panel.reference is not None
+    for index, series in enumerate(panel.series):
+        style, width = SERIES_STYLES[index % len(SERIES_STYLES)]
+        axes.plot(data.t(series.table), np.zeros(len(series.table)), linestyle=style, linewidth=width)
+    axes.set_yticks([0.0])
+    axes.text(
+        0.5,
+        0.5,
+        f"0 to rounding: |{panel.quantity}| ≤ {panel.peak:.1e} {panel.unit}, below {NOISE_FLOOR:g} of "
+        f"{panel.reference:,.0f} {panel.unit}",
+        transform=axes.transAxes,
+        ha="center",
+        va="bottom",
+        fontsize=9,
+    )
+    axes.set_ylabel(panel.label)
+
+
+def _draw_series(axes: Axes, data: RunData, panel: Panel) -> None:
+    factor, unit = unit_scale(panel.unit, panel.peak)
+    for index, series in enumerate(panel.series):
+        style, width = SERIES_STYLES[index % len(SERIES_STYLES)]
+        axes.plot(
+            data.t(series.table),
+            series.values * factor,
+            linestyle=style,
+            linewidth=width,
+            label=_legend(series, panel.series[:index]),
+            zorder=2 + index,
+        )
+    axes.set_ylabel(f"{panel.quantity} ({unit})" if unit else panel.quantity)
+    if len(panel.series) > 1:
+        axes.legend(fontsize=8, loc="best")
+
+
+# --- events -------------------------------------------------------------------------------------------
+
+
+def _clusters(events: Sequence[tuple[float, str]], span: float) -> list[tuple[float, str]]:
+    """Events closer than :data:`EVENT_CLUSTER_FRACTION` of ``span`` as one (first time, joined ids)."""
+    clusters: list[tuple[float, str]] = []
+    for time, name in events:
+        if clusters and time - clusters[-1][0] < EVENT_CLUSTER_FRACTION * span:
+            clusters[-1] = (clusters[-1][0], f"{clusters[-1][1]}, {name}")
+        else:
+            clusters.append((time, name))
+    return clusters
 
 
 def _mark_events(axes: Axes, data: RunData, label: bool) -> None:
-    for time, name in data.events:
-        axes.axvline(time, color=EVENT_COLOUR, linestyle="--", linewidth=0.8, alpha=0.7)
-        if label:
-            axes.annotate(
-                name, (time, 1.0), xycoords=("data", "axes fraction"), rotation=90, va="top", ha="right", fontsize=7
-            )
+    unit = SECONDS_PER[data.time_unit]
+    for time_s, _ in data.events:
+        axes.axvline(time_s / unit, color=EVENT_COLOUR, linestyle="--", linewidth=0.8, alpha=0.7, zorder=1)
+    if not label:
+        return
+    for time_s, names in _clusters(data.events, data.duration_s):
+        late = time_s > 0.9 * data.duration_s  # its label ends at the line, so it stays over the axes
+        axes.annotate(
+            names,
+            (time_s / unit, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0.0, EVENT_LABEL_OFFSET_PT),
+            textcoords="offset points",
+            va="bottom",
+            ha="right" if late else "left",
+            fontsize=8,
+            color=EVENT_COLOUR,
+        )
 
 
-def _time_series(
-    data: RunData, title: str, panels: Sequence[tuple[str, Sequence[tuple[TopicTable, str, str, float]]]]
-) -> Figure:
-    """One panel per (y label, [(table, column, legend, scale)]), shared time axis."""
-    figure = Figure(figsize=FIGURE_SIZE_IN, dpi=DPI, layout="constrained")
-    axes_list = figure.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
-    for index, (axes, (ylabel, series)) in enumerate(zip(axes_list, panels, strict=True)):
-        for table, column, legend, scale in series:
-            axes.plot(data.t(table), table.column(column) * scale, label=legend, linewidth=1.0)
-        axes.set_ylabel(ylabel)
+# --- time plots ---------------------------------------------------------------------------------------
+
+
+def _drawn_panels(data: RunData, panels: Sequence[Panel]) -> tuple[list[Panel], list[Panel]]:
+    """(panels to draw, identically zero panels left out); refuses a figure with nothing left."""
+    if data.zero_panels:
+        return list(panels), []
+    drawn = [panel for panel in panels if not panel.is_zero]
+    if not drawn:
+        names = ", ".join(panel.quantity for panel in panels)
+        raise AllZeroError(f"every signal ({names}) is identically zero; --zero-panels draws it")
+    return drawn, [panel for panel in panels if panel.is_zero]
+
+
+def _time_series(data: RunData, title: str, panels: Sequence[Panel]) -> Figure:
+    """One axes per panel that has something to show, on a shared time axis."""
+    drawn, omitted = _drawn_panels(data, panels)
+    figure = _new_figure()
+    axes_list = figure.subplots(len(drawn), 1, sharex=True, squeeze=False)[:, 0]
+    for index, (axes, panel) in enumerate(zip(axes_list, drawn, strict=True)):
+        if panel.is_rounding:
+            _draw_rounding(axes, data, panel)
+        else:
+            _draw_series(axes, data, panel)
         axes.grid(True, alpha=0.3)
-        if len(series) > 1:
-            axes.legend(fontsize=8, loc="best")
         _mark_events(axes, data, label=index == 0)
     axes_list[-1].set_xlabel(f"simulation time ({data.time_unit})")
     figure.suptitle(title)
+    if omitted:
+        names = "; ".join(panel.label for panel in omitted)
+        figure.supxlabel(f"not drawn, identically 0 over the run: {names}", fontsize=8, color="0.35")
     return figure
 
 
-def orbit_plane(data: RunData) -> Figure:
-    state = data.table(topics.STATE)
-    figure = Figure(figsize=(8.0, 8.0), dpi=DPI, layout="constrained")
-    axes = figure.subplots()
-    angle = np.linspace(0.0, 2 * np.pi, 361)
-    earth_km = EARTH_RADIUS_M / METRES_PER_KM
-    axes.fill(earth_km * np.cos(angle), earth_km * np.sin(angle), color="tab:blue", alpha=0.15, label="Earth")
-    for prefix, legend in (("facility_position", "facility"), ("com_position", "centre of mass")):
-        x = state.column(f"{prefix}.x") / METRES_PER_KM
-        y = state.column(f"{prefix}.y") / METRES_PER_KM
-        axes.plot(x, y, linewidth=1.0, label=legend)
-    if data.has(topics.RELEASED):
-        released = data.table(topics.RELEASED)
-        for body in np.unique(released.column("id")):
-            rows = released.select(released.column("id") == body)
-            axes.plot(
-                rows.column("position.x") / METRES_PER_KM,
-                rows.column("position.y") / METRES_PER_KM,
-                linewidth=1.0,
-                linestyle=":",
-                label=f"released: {body}",
-            )
-    for time_s, name in data.events:
-        nearest = int(np.argmin(np.abs(data.t(state) - time_s)))
-        axes.plot(
-            state.column("com_position.x")[nearest] / METRES_PER_KM,
-            state.column("com_position.y")[nearest] / METRES_PER_KM,
-            "x",
-            color=EVENT_COLOUR,
-        )
-        axes.annotate(
-            name,
-            (
-                state.column("com_position.x")[nearest] / METRES_PER_KM,
-                state.column("com_position.y")[nearest] / METRES_PER_KM,
-            ),
-            fontsize=7,
-        )
-    axes.set_aspect("equal")
-    axes.set_xlabel("x eci (km)")
-    axes.set_ylabel("y eci (km)")
-    axes.grid(True, alpha=0.3)
-    axes.legend(fontsize=8, loc="upper right")
-    figure.suptitle("Orbit in the plane")
-    return figure
+def _half_length_m(state: TopicTable) -> float:
+    """The tether's half-length from the recorded end positions: the scale of offsets along it."""
+    dx = state.column("end1_position.x") - state.column("end2_position.x")
+    dy = state.column("end1_position.y") - state.column("end2_position.y")
+    return float(np.max(np.hypot(dx, dy))) / 2.0
 
 
 def orbit_elements(data: RunData) -> Figure:
@@ -164,13 +339,14 @@ def orbit_elements(data: RunData) -> Figure:
         data,
         "Radius and orbit elements",
         [
-            ("r (km)", [(state, "r", "facility r", km)]),
-            ("a (km)", [(b, "semi_major_axis", str(b.column("body")[0]), km) for b in bodies]),
-            ("e", [(b, "eccentricity", str(b.column("body")[0]), 1.0) for b in bodies]),
-            (
-                "perigee, apogee (km)",
+            Panel("r", "km", [Series(state, "r", "facility r", km)]),
+            Panel("a", "km", [Series(b, "semi_major_axis", str(b.column("body")[0]), km) for b in bodies]),
+            Panel("e", "", [Series(b, "eccentricity", str(b.column("body")[0])) for b in bodies]),
+            Panel(
+                "perigee, apogee",
+                "km",
                 [
-                    (b, column, f"{b.column('body')[0]} {column.split('_')[0]}", km)
+                    Series(b, column, f"{b.column('body')[0]} {column.split('_')[0]}", km)
                     for b in bodies
                     for column in ("perigee_radius", "apogee_radius")
                 ],
@@ -185,20 +361,23 @@ def spin_rate(data: RunData) -> Figure:
         data,
         "Spin rate",
         [
-            ("rate (rad/s)", [(state, "spin_rate", "inertial spin rate", 1.0), (state, "psi_dot", "psi_dot", 1.0)]),
+            Panel(
+                "rate", "rad/s", [Series(state, "spin_rate", "inertial spin rate"), Series(state, "psi_dot", "psi_dot")]
+            )
         ],
     )
 
 
 def attitude_and_offset(data: RunData) -> Figure:
     state = data.table(topics.STATE)
+    half_length = _half_length_m(state)
     return _time_series(
         data,
         "Tether angle, facility position and centre-of-mass offset",
         [
-            ("psi (rad)", [(state, "psi", "psi", 1.0)]),
-            ("z (m)", [(state, "z", "z", 1.0)]),
-            ("COM offset (m)", [(state, "com_offset", "com offset", 1.0)]),
+            Panel("psi", "rad", [Series(state, "psi", "psi")]),
+            Panel("z", "m", [Series(state, "z", "z")], reference=half_length),
+            Panel("COM offset", "m", [Series(state, "com_offset", "com offset")], reference=half_length),
         ],
     )
 
@@ -209,16 +388,17 @@ def energy_and_work(data: RunData) -> Figure:
         data,
         "Energies and actuator work",
         [
-            (
-                "energy (J)",
+            Panel(
+                "energy",
+                "J",
                 [
-                    (state, "kinetic_energy", "kinetic", 1.0),
-                    (state, "potential_energy", "potential", 1.0),
-                    (state, "total_energy", "total", 1.0),
+                    Series(state, "kinetic_energy", "kinetic"),
+                    Series(state, "potential_energy", "potential"),
+                    Series(state, "total_energy", "total"),
                 ],
             ),
-            ("work (J)", [(state, "motor_work", "motor", 1.0), (state, "axial_work", "axial drive", 1.0)]),
-            ("H (kg m²/s)", [(state, "angular_momentum", "angular momentum", 1.0)]),
+            Panel("work", "J", [Series(state, "motor_work", "motor"), Series(state, "axial_work", "axial drive")]),
+            Panel("H", "kg m²/s", [Series(state, "angular_momentum", "angular momentum")]),
         ],
     )
 
@@ -229,23 +409,180 @@ def root_loads(data: RunData) -> Figure:
         data,
         "Root loads and stresses",
         [
-            ("load (N)", [(state, "end1_root_load", "end 1", 1.0), (state, "end2_root_load", "end 2", 1.0)]),
-            ("stress (MPa)", [(state, "end1_root_stress", "end 1", 1e-6), (state, "end2_root_stress", "end 2", 1e-6)]),
+            Panel("load", "N", [Series(state, "end1_root_load", "end 1"), Series(state, "end2_root_load", "end 2")]),
+            Panel(
+                "stress",
+                "Pa",
+                [Series(state, "end1_root_stress", "end 1"), Series(state, "end2_root_stress", "end 2")],
+            ),
         ],
     )
 
 
 def commands(data: RunData) -> Figure:
     command = data.table(topics.COMMAND)
-    panels: list[tuple[str, list[tuple[TopicTable, str, str, float]]]] = [
-        ("torque (N m)", [(command, "motor_torque", "commanded", 1.0)]),
-        ("axial force (N)", [(command, "axial_force", "commanded", 1.0)]),
-    ]
+    torque = [Series(command, "motor_torque", "commanded")]
+    force = [Series(command, "axial_force", "commanded")]
     if data.has(topics.STATE):
         state = data.table(topics.STATE)
-        panels[0][1].append((state, "motor_torque", "applied", 1.0))
-        panels[1][1].append((state, "axial_force", "applied", 1.0))
-    return _time_series(data, "Actuator commands", panels)
+        torque.append(Series(state, "motor_torque", "applied"))
+        force.append(Series(state, "axial_force", "applied"))
+    return _time_series(data, "Actuator commands", [Panel("torque", "N m", torque), Panel("axial force", "N", force)])
+
+
+# --- the orbit plane ----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Conic:
+    """A released body's path from its release on: its whole orbit, cut where it meets Earth."""
+
+    name: str
+    km: NDArray[np.float64]  # (n, 2)
+    fate: str
+
+    @property
+    def extent_km(self) -> float:
+        return float(np.max(np.hypot(self.km[:, 0], self.km[:, 1])))
+
+
+def _cut(points_m: NDArray[np.float64]) -> tuple[NDArray[np.float64], str]:
+    """The points up to the first below Earth's surface or beyond :data:`CONIC_MAX_RADIUS_M`, and why."""
+    radii = np.hypot(points_m[:, 0], points_m[:, 1])
+    below = np.flatnonzero(radii[1:] < EARTH_RADIUS_M)
+    beyond = np.flatnonzero(radii[1:] > CONIC_MAX_RADIUS_M)
+    if below.size and (not beyond.size or below[0] < beyond[0]):
+        return points_m[: below[0] + 2], "meets Earth"
+    if beyond.size:
+        return points_m[: beyond[0] + 2], "leaves the view"
+    return points_m, f"apogee {float(np.max(radii)) / METRES_PER_KM:,.0f} km"
+
+
+def _released_conics(data: RunData) -> list[Conic]:
+    if not data.has(topics.RELEASED):
+        return []
+    released = data.table(topics.RELEASED)
+    scenario = recorded_scenario(data.reader)
+    ids = released.column("id")
+    conics = []
+    for body in dict.fromkeys(ids.tolist()):
+        row = int(np.flatnonzero(ids == body)[0])
+        value = {name: released.column(name)[row] for name in released.columns}
+        momentum = value["position.x"] * value["velocity.y"] - value["position.y"] * value["velocity.x"]
+        points = sample_conic(
+            float(value["orbit.perigee_radius"]),
+            float(value["orbit.eccentricity"]),
+            float(value["orbit.argument_of_perigee"]),
+            float(value["orbit.true_anomaly"]),
+            CONIC_SAMPLES,
+            prograde=bool(momentum >= 0.0),
+        )
+        kept, fate = _cut(points)
+        name = released_body_name(scenario, str(body), int(value["end"]))
+        conics.append(Conic(f"{name} ({float(value['mass']):,.0f} kg)", kept / METRES_PER_KM, fate))
+    return conics
+
+
+def _circle(axes: Axes, radius_km: float, **style: object) -> None:
+    angle = np.linspace(0.0, 2 * np.pi, 721)
+    axes.plot(radius_km * np.cos(angle), radius_km * np.sin(angle), **style)  # type: ignore[arg-type]
+
+
+def _draw_earth(axes: Axes) -> None:
+    angle = np.linspace(0.0, 2 * np.pi, 361)
+    radius = EARTH_RADIUS_M / METRES_PER_KM
+    axes.fill(radius * np.cos(angle), radius * np.sin(angle), color="tab:blue", alpha=0.15, label="Earth")
+
+
+def _draw_tracks(axes: Axes, state: TopicTable) -> None:
+    """Facility and centre of mass, the first wide and underneath: they coincide when the COM stays put."""
+    for index, (prefix, legend) in enumerate((("facility_position", "facility"), ("com_position", "centre of mass"))):
+        style, width = SERIES_STYLES[index]
+        axes.plot(
+            state.column(f"{prefix}.x") / METRES_PER_KM,
+            state.column(f"{prefix}.y") / METRES_PER_KM,
+            linestyle=style,
+            linewidth=width,
+            label=legend,
+        )
+
+
+def _draw_conics(axes: Axes, conics: Sequence[Conic]) -> None:
+    for index, conic in enumerate(conics):
+        colour = CONIC_COLOURS[index % len(CONIC_COLOURS)]
+        axes.plot(conic.km[:, 0], conic.km[:, 1], linestyle=":", linewidth=1.8, color=colour, label=conic.name)
+        axes.plot(conic.km[0, 0], conic.km[0, 1], "o", markersize=3, color=colour)
+
+
+def _mark_orbit_events(axes: Axes, data: RunData, state: TopicTable, view_km: float) -> None:
+    """A cross at the centre of mass at each event; events at nearly one place share one label, inside."""
+    places: list[tuple[NDArray[np.float64], list[str]]] = []
+    for time_s, name in data.events:
+        nearest = int(np.argmin(np.abs(state.time_s - time_s)))
+        point = np.array([state.column("com_position.x")[nearest], state.column("com_position.y")[nearest]])
+        point /= METRES_PER_KM
+        axes.plot(*point, "x", color=EVENT_COLOUR, markersize=8, zorder=5)
+        text = f"{name} (t = {time_s:,.0f} s)"
+        close = next((p for p in places if np.hypot(*(p[0] - point)) < EVENT_CLUSTER_FRACTION * view_km), None)
+        if close is None:
+            places.append((point, [text]))
+        else:
+            close[1].append(text)
+    for point, texts in places:
+        inward = -point / max(float(np.hypot(*point)), 1e-9)  # towards Earth: the label stays inside the view
+        axes.annotate(
+            "\n".join(texts),
+            tuple(point),
+            xytext=tuple(40.0 * inward),
+            textcoords="offset points",
+            ha="center",
+            va="center",
+            fontsize=8,
+            color=EVENT_COLOUR,
+            bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.8, "edgecolor": "none"},
+            arrowprops={"arrowstyle": "-", "color": EVENT_COLOUR, "linewidth": 0.6},
+        )
+
+
+def _finish_plane(axes: Axes, title: str, half_width_km: float) -> None:
+    axes.set_xlim(-half_width_km, half_width_km)
+    axes.set_ylim(-half_width_km, half_width_km)
+    axes.set_aspect("equal")
+    axes.set_xlabel("x eci (km)")
+    axes.set_ylabel("y eci (km)")
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize=8, loc="upper left")
+    axes.set_title(title, fontsize=10)
+
+
+def orbit_plane(data: RunData) -> Figure:
+    """Near Earth: the tracks, events and departures; beside it, when a body goes far, the whole transfer."""
+    state = data.table(topics.STATE)
+    tracks_km = np.hypot(state.column("facility_position.x"), state.column("facility_position.y")) / METRES_PER_KM
+    near_km = NEAR_VIEW_MARGIN * max(float(np.max(tracks_km)), EARTH_RADIUS_M / METRES_PER_KM)
+    conics = _released_conics(data)
+    far = max((conic.extent_km for conic in conics), default=0.0) > WIDE_VIEW_FACTOR * near_km
+    figure = _new_figure(ORBIT_FIGURE_SIZE_IN if far else (8.0, 8.0))
+    axes_list = figure.subplots(1, 2 if far else 1, squeeze=False)[0]
+    near = axes_list[0]
+    _draw_earth(near)
+    _draw_tracks(near, state)
+    _draw_conics(near, conics)
+    _mark_orbit_events(near, data, state, near_km)
+    _finish_plane(near, "near Earth", near_km)
+    if far:
+        wide = axes_list[1]
+        moon_km = MOON_ORBIT_RADIUS_M / METRES_PER_KM
+        _draw_earth(wide)
+        _draw_tracks(wide, state)
+        _circle(
+            wide, moon_km, color=MOON_COLOUR, linestyle="-.", linewidth=1.0, label=f"Moon's orbit ({moon_km:,.0f} km)"
+        )
+        _draw_conics(wide, conics)
+        extent = max(moon_km, *(conic.extent_km for conic in conics))
+        _finish_plane(wide, "out to the Moon's distance", NEAR_VIEW_MARGIN * extent)
+    figure.suptitle("Orbit in the plane")
+    return figure
 
 
 #: file stem -> figure builder, in the order they are written.
@@ -260,10 +597,15 @@ FIGURES: dict[str, Callable[[RunData], Figure]] = {
 }
 
 
-def plot_bag(bag: BagReader | Path | str, out_dir: Path | str, names: Sequence[str] | None = None) -> PlotResult:
-    """Write ``<out_dir>/<figure>.png`` for each standard figure the bag has data for."""
+def plot_bag(
+    bag: BagReader | Path | str,
+    out_dir: Path | str,
+    names: Sequence[str] | None = None,
+    zero_panels: bool = False,
+) -> PlotResult:
+    """Write ``<out_dir>/<figure>.png`` for each standard figure the bag has something to show for."""
     reader = bag if isinstance(bag, BagReader) else BagReader(bag)
-    data = RunData(reader)
+    data = RunData(reader, zero_panels=zero_panels)
     chosen = list(FIGURES) if names is None else list(names)
     unknown = [name for name in chosen if name not in FIGURES]
     if unknown:
@@ -272,29 +614,31 @@ def plot_bag(bag: BagReader | Path | str, out_dir: Path | str, names: Sequence[s
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
     skipped: dict[str, str] = {}
-    for name in chosen:
-        try:
-            figure = FIGURES[name](data)
-        except MissingTopicError as reason:
-            skipped[name] = str(reason)
-            continue
-        path = out / f"{name}.png"
-        figure.savefig(path)
-        written.append(path)
+    with plot_style():
+        for name in chosen:
+            try:
+                figure = FIGURES[name](data)
+            except SkippedFigureError as reason:
+                skipped[name] = str(reason)
+                continue
+            path = out / f"{name}.png"
+            figure.savefig(path)
+            written.append(path)
     return PlotResult(tuple(written), skipped)
 
 
 def plot_comparison(differences: dict[str, NDArray[np.float64]], time_s: NDArray[np.float64], path: Path) -> Path:
     """b - a of each compared field over time, one panel per field."""
     count = max(len(differences), 1)
-    figure = Figure(figsize=(FIGURE_SIZE_IN[0], min(2.0 * count + 1.0, 30.0)), dpi=DPI, layout="constrained")
-    axes_list = figure.subplots(count, 1, sharex=True, squeeze=False)[:, 0]
-    for axes, (name, values) in zip(axes_list, differences.items(), strict=False):
-        axes.plot(time_s, values, linewidth=1.0)
-        axes.set_ylabel(f"Δ {name}", fontsize=8)
-        axes.grid(True, alpha=0.3)
-    axes_list[-1].set_xlabel("simulation time (s)")
-    figure.suptitle("Difference (second bag - first bag)")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path)
+    with plot_style():
+        figure = _new_figure((FIGURE_SIZE_IN[0], min(2.0 * count + 1.0, 30.0)))
+        axes_list = figure.subplots(count, 1, sharex=True, squeeze=False)[:, 0]
+        for axes, (name, values) in zip(axes_list, differences.items(), strict=False):
+            axes.plot(time_s, values, linewidth=1.0)
+            axes.set_ylabel(f"Δ {name}", fontsize=8)
+            axes.grid(True, alpha=0.3)
+        axes_list[-1].set_xlabel("simulation time (s)")
+        figure.suptitle("Difference (second bag - first bag)")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        figure.savefig(path)
     return path

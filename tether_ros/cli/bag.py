@@ -112,7 +112,7 @@ def plot(args: argparse.Namespace) -> int:
     """Write the standard figures as PNG files."""
     from tether_ros.bags.plots import plot_bag
 
-    result = plot_bag(args.bag, args.out_dir, names=args.figures)
+    result = plot_bag(args.bag, args.out_dir, names=args.figures, zero_panels=args.zero_panels)
     for path in result.written:
         print(path)
     for name, reason in result.skipped.items():
@@ -236,6 +236,11 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("out_dir", type=Path, help="output directory (created if missing)")
     action = parser.add_argument("--figures", type=_comma_list, help="comma-separated, of %(figure_names)s")
     action.figure_names = _Deferred(_figure_names)  # type: ignore[attr-defined]
+    parser.add_argument(
+        "--zero-panels",
+        action="store_true",
+        help="also draw panels whose signals are identically zero (default: leave them out, named under the figure)",
+    )
 
     parser = _add(verbs, "compare", compare, "field differences of one topic of two bags, pass or fail")
     parser.add_argument("bag_a", type=Path, help="first (reference) bag directory")

@@ -1,0 +1,177 @@
+"""The standard figures of the demo and an S6 run read as the README tells them (issue 11, item 9).
+
+Checked by eye as well; these assert what can be asserted: no offset notation on any axis, no panel of
+identically zero signals unless asked for, rounding shown as rounding, the bodies by their scenario
+names, the whole lunar transfer with the Moon's orbit, and labels that neither overlap nor leave the figure.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Iterator
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.text import Annotation
+
+from tether_ros.bags.plots import FIGURES, AllZeroError, RunData, plot_bag, plot_style, unit_scale
+from tether_ros.bags.reader import BagReader
+from tether_ros.core.orbits import MOON_ORBIT_RADIUS_M
+
+TIME_FIGURES = [name for name in FIGURES if name != "orbit_plane"]
+P2_APOGEE_KM = 384_350.2  # `tether bag summary` of the demo
+ROUNDING_NOTE = "0 to rounding"
+
+
+@cache  # drawing is the slow part; the tests only look
+def _figure(bag: Path, name: str, zero_panels: bool = False) -> Figure:
+    """The figure drawn, as `tether bag plot` draws it."""
+    with plot_style():
+        figure = FIGURES[name](RunData(BagReader(bag), zero_panels=zero_panels))
+        FigureCanvasAgg(figure)
+        figure.savefig(io.BytesIO(), format="png")
+    return figure
+
+
+def _figures(bag: Path) -> Iterator[tuple[str, Figure]]:
+    for name in FIGURES:
+        try:
+            yield name, _figure(bag, name)
+        except AllZeroError:
+            continue
+
+
+def _curves(axes: Axes) -> list[Line2D]:
+    """The plotted signals, without the events' vertical lines (two points each)."""
+    return [line for line in axes.lines if len(np.asarray(line.get_xdata())) > 2]
+
+
+def _notes(axes: Axes) -> str:
+    return " ".join(text.get_text() for text in axes.texts)
+
+
+@pytest.fixture(params=["demo", "s6"])
+def run_bag(request: pytest.FixtureRequest, demo_bag: Path, s6_bag: Path) -> Path:
+    return demo_bag if request.param == "demo" else s6_bag
+
+
+def test_no_axis_of_any_figure_uses_offset_notation(run_bag: Path) -> None:
+    for name, figure in _figures(run_bag):
+        for axes in figure.axes:
+            for axis in (axes.xaxis, axes.yaxis):
+                formatter = axis.get_major_formatter()
+                assert formatter.get_offset() == "", f"{name}: {axes.get_ylabel()!r} shows {formatter.get_offset()!r}"
+
+
+def test_no_panel_is_identically_zero_unless_asked_for(run_bag: Path) -> None:
+    for name, figure in _figures(run_bag):
+        if name == "orbit_plane":
+            continue
+        for axes in figure.axes:
+            if ROUNDING_NOTE in _notes(axes):
+                continue
+            peaks = [float(np.max(np.abs(np.asarray(line.get_ydata(), dtype=float)))) for line in _curves(axes)]
+            assert max(peaks) > 0.0, f"{name}: panel {axes.get_ylabel()!r} is all zeros"
+
+
+def test_identically_zero_panels_are_named_under_the_figure_and_drawn_when_asked_for(demo_bag: Path) -> None:
+    figure = _figure(demo_bag, "attitude_offset")
+    assert [axes.get_ylabel() for axes in figure.axes] == ["psi (rad)", "COM offset (m)"]
+    assert figure.get_supxlabel() == "not drawn, identically 0 over the run: z (m)"
+    assert len(_figure(demo_bag, "attitude_offset", zero_panels=True).axes) == 3
+
+
+def test_a_figure_of_only_zero_signals_is_skipped_with_the_reason(demo_bag: Path, tmp_path: Path) -> None:
+    result = plot_bag(demo_bag, tmp_path, names=["commands"])
+    assert result.written == ()
+    assert "identically zero" in result.skipped["commands"]
+    assert plot_bag(demo_bag, tmp_path, names=["commands"], zero_panels=True).written == (tmp_path / "commands.png",)
+
+
+def test_a_rounding_level_signal_is_drawn_flat_and_labelled_as_rounding(demo_bag: Path) -> None:
+    offset_axes = _figure(demo_bag, "attitude_offset").axes[1]
+    assert ROUNDING_NOTE in _notes(offset_axes)
+    assert list(offset_axes.get_yticks()) == [0.0]
+    assert all(np.all(np.asarray(line.get_ydata()) == 0.0) for line in _curves(offset_axes))
+
+
+def test_a_real_offset_is_drawn_as_a_signal(s6_bag: Path) -> None:
+    offset_axes = _figure(s6_bag, "attitude_offset").axes[2]
+    assert ROUNDING_NOTE not in _notes(offset_axes)
+    assert float(np.max(_curves(offset_axes)[0].get_ydata())) == pytest.approx(1985.0, abs=5.0)  # README's S6 table
+
+
+def test_curves_of_one_panel_are_told_apart_by_their_style(run_bag: Path) -> None:
+    for name, figure in _figures(run_bag):
+        if name == "orbit_plane":  # released bodies differ by colour, the tracks by style (below)
+            continue
+        for axes in figure.axes:
+            drawn = [(line.get_linestyle(), line.get_linewidth()) for line in _curves(axes)]
+            assert len(set(drawn)) == len(drawn), f"{name}: {axes.get_ylabel()!r} draws two curves alike"
+
+
+def test_the_demo_orbit_shows_the_whole_transfer_out_to_the_moons_orbit(demo_bag: Path) -> None:
+    near, wide = _figure(demo_bag, "orbit_plane").axes
+    lines = {str(line.get_label()): line for line in wide.lines}
+    moon = next(line for label, line in lines.items() if label.startswith("Moon's orbit"))
+    moon_radius_km = np.hypot(np.asarray(moon.get_xdata()), np.asarray(moon.get_ydata()))
+    np.testing.assert_allclose(moon_radius_km, MOON_ORBIT_RADIUS_M / 1e3, rtol=1e-12)
+    p2 = lines["throw_p2 (500 kg)"]
+    p2_radius_km = np.hypot(np.asarray(p2.get_xdata()), np.asarray(p2.get_ydata()))
+    assert float(np.max(p2_radius_km)) == pytest.approx(P2_APOGEE_KM, abs=5.0), "out to its apogee"
+    assert wide.get_xlim()[1] > MOON_ORBIT_RADIUS_M / 1e3
+
+
+def test_released_bodies_carry_the_names_the_scenario_gives_them(demo_bag: Path) -> None:
+    labels = [str(line.get_label()) for axes in _figure(demo_bag, "orbit_plane").axes for line in axes.lines]
+    assert "throw_p1 (500 kg)" in labels
+    assert "throw_p2 (500 kg)" in labels
+    assert not any("throw.end" in label for label in labels)
+
+
+def test_events_at_one_place_share_one_label_inside_the_figure(demo_bag: Path) -> None:
+    figure = _figure(demo_bag, "orbit_plane")
+    near = figure.axes[0]
+    (label,) = [text for text in near.texts if isinstance(text, Annotation)]
+    assert "catch" in label.get_text()
+    assert "throw" in label.get_text()
+    renderer = figure.canvas.get_renderer()  # type: ignore[attr-defined]  # Agg's
+    assert figure.bbox.contains(*label.get_window_extent(renderer).p0)
+    assert near.bbox.contains(*label.get_window_extent(renderer).p1)
+
+
+def test_event_labels_of_time_plots_stay_inside_the_figure_and_apart(demo_bag: Path) -> None:
+    for name in TIME_FIGURES:
+        try:
+            figure = _figure(demo_bag, name)
+        except AllZeroError:
+            continue
+        renderer = figure.canvas.get_renderer()  # type: ignore[attr-defined]  # Agg's
+        boxes = [text.get_window_extent(renderer) for axes in figure.axes for text in axes.texts
+                 if isinstance(text, Annotation)]  # fmt: skip
+        assert [b for b in boxes if not (figure.bbox.contains(*b.p0) and figure.bbox.contains(*b.p1))] == [], name
+        assert not any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1 :]), name
+
+
+@pytest.mark.parametrize(
+    ("unit", "peak", "factor", "label"),
+    [
+        ("J", 3.2e11, 1e-9, "GJ"),
+        ("N", 6.7e5, 1e-3, "kN"),
+        ("rad/s", 0.23, 1.0, "rad/s"),
+        ("km", 8544.0, 1.0, "km"),
+        ("kg m²/s", 5.07e14, 1e-12, "$10^{12}$ kg m²/s"),
+    ],
+)
+def test_a_quantity_far_from_1_takes_a_prefix_not_a_multiplier(
+    unit: str, peak: float, factor: float, label: str
+) -> None:
+    scale, text = unit_scale(unit, peak)
+    assert scale == pytest.approx(factor, rel=1e-12)
+    assert text == label
