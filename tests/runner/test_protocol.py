@@ -13,10 +13,10 @@ from tether_ros.runner.protocol import parse_subscriber_entries, subscriber_entr
 SCENARIO = load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "s3_motorised_circular.yaml")
 
 
-def test_every_recorded_topic_waits_for_the_recorder_and_the_state_also_for_the_controller() -> None:
+def test_each_recorded_topic_waits_for_the_recorder_the_state_for_the_controller_the_clock_for_every_node() -> None:
     counts, command = subscriber_counts(SCENARIO, ())
     assert counts == {
-        "/clock": 1, "/tether/state": 2, "/tether/orbit": 1, "/tether/events": 1, "/tether/released": 1,
+        "/clock": 4, "/tether/state": 2, "/tether/orbit": 1, "/tether/events": 1, "/tether/released": 1,
         "/tether/markers": 1,
     }  # fmt: skip
     assert command == 2
@@ -25,7 +25,7 @@ def test_every_recorded_topic_waits_for_the_recorder_and_the_state_also_for_the_
 def test_a_topic_left_out_of_the_recording_waits_for_no_recorder() -> None:
     scenario = SCENARIO.model_copy(update={"record": Record(topics=["/tether/state", "/tether/events"])})
     counts, command = subscriber_counts(scenario, ())
-    assert subscriber_entries(counts) == ["/tether/state=2", "/tether/events=1"]
+    assert subscriber_entries(counts) == ["/clock=3", "/tether/state=2", "/tether/events=1"]
     assert command == 1
 
 

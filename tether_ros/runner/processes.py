@@ -49,6 +49,8 @@ POLL_INTERVAL_S = 0.05
 STOP_TIMEOUT_S = 15.0
 """Wall seconds a process gets to exit after SIGINT before it is killed."""
 LOG_TAIL_LINES = 20
+SIM_TIME_NODES = 3
+"""The dynamics, controller and capture-event nodes: each subscribes to /clock (use_sim_time)."""
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 _PR_SET_PDEATHSIG = 1
 
@@ -162,13 +164,15 @@ def subscriber_counts(scenario: Scenario, wait_for: Sequence[str]) -> tuple[dict
     """Subscribers the dynamics node waits for per topic, and those the controller waits for on commands.
 
     Each recorded topic has the recorder, ``/tether/state`` also the controller, ``/tether/command`` the
-    dynamics node, and each ``wait_for`` entry adds one (the user's subscriber).
+    dynamics node, and each ``wait_for`` entry adds one (the user's subscriber). ``/clock`` also has the
+    three nodes themselves, which run on simulation time (the dynamics node counts its own subscription).
     """
     recorded = {topic.name for topic in recorded_topics(scenario)}
     counts = {
         topic.name: int(topic.name in recorded) + wait_for.count(topic.name) for topic in topics.DYNAMICS_OUTPUTS
     }
     counts[topics.STATE.name] += 1
+    counts[topics.CLOCK.name] += SIM_TIME_NODES
     command = 1 + int(topics.COMMAND.name in recorded) + wait_for.count(topics.COMMAND.name)
     return counts, command
 
