@@ -14,7 +14,7 @@ from typing import Any
 
 from tether_ros import cdr, convert, topics
 from tether_ros.bags.errors import BagExistsError
-from tether_ros.bags.metadata import SCENARIO_KEY, SCENARIO_NAME_KEY
+from tether_ros.bags.metadata import RUN_MODE_KEY, RUN_STATUS_KEY, SCENARIO_KEY, SCENARIO_NAME_KEY
 from tether_ros.bags.writer import BagWriter, WriterOptions
 from tether_ros.convert import EVENT_KINDS
 from tether_ros.core.build import build_run
@@ -25,8 +25,6 @@ from tether_ros.core.state import Controls
 from tether_ros.runner import outbox
 from tether_ros.runner.progress import Progress
 
-RUN_MODE_KEY = "tether_ros.mode"
-RUN_STATUS_KEY = "tether_ros.status"
 INTERRUPTED_STATUS = "interrupted"
 
 
