@@ -227,7 +227,13 @@ def test_release_conserves_momenta_and_changes_no_velocity_of_what_remains(axial
     linear_after, angular_after = system_momenta(outcome.configuration, outcome.state, departed)
     assert np.linalg.norm(linear_after - linear_before) <= 1e-12 * np.linalg.norm(linear_before)
     assert abs(angular_after - angular_before) <= 1e-12 * abs(angular_before)
-    assert abs(outcome.report.energy_dissipated) <= 1e-12 * kinetic_energy(config, state)
+    # The departing bodies take exactly the kinetic energy the tether loses: their motion and spin share.
+    taken = sum(0.5 * body.mass * float(body.velocity @ body.velocity) for body in outcome.released)
+    taken += sum(0.25 * body.mass * config.end_body(body.end).radius ** 2 * state.spin_rate**2
+                 for body in outcome.released)  # fmt: skip
+    lost = kinetic_energy(config, state) - kinetic_energy(outcome.configuration, outcome.state)
+    assert lost == pytest.approx(taken, abs=1e-12 * kinetic_energy(config, state))
+    assert outcome.report.energy_dissipated == 0.0
     assert outcome.report.mass_change == pytest.approx(-800.0, rel=1e-14)
     assert outcome.report.end == BOTH_ENDS
     assert outcome.configuration.end2.payload_mass == pytest.approx(500.0, rel=1e-14)

@@ -25,7 +25,7 @@ from enum import IntEnum
 import numpy as np
 import scipy.linalg
 
-from tether_ros.core.dynamics import kinetic_energy, mass_matrix
+from tether_ros.core.dynamics import mass_matrix
 from tether_ros.core.errors import EventRefusedError
 from tether_ros.core.kinematics import (
     Vector3,
@@ -143,8 +143,8 @@ class EventReport:
     """m/s, along the facility's outward local vertical."""
     energy_dissipated: float
     """J, >= 0; for a capture ``T- + sum m_p v_p^2 / 2 - T+``, computed without cancellation as the kinetic
-    energy of the relative motion (docs/events.md); for a release the kinetic energy not carried
-    away by the departing bodies (0 to rounding)."""
+    energy of the relative motion (docs/events.md); 0 for a loss or release, whose departing bodies
+    take exactly their kinetic energy."""
     com_orbit_before: OrbitElements
     com_orbit_after: OrbitElements
     released_body_id: str
@@ -351,7 +351,6 @@ def apply_releases(
         raise EventRefusedError("kind", "one group mixes losses and releases")
     bodies = {1: config.end1, 2: config.end2}
     departing: list[ReleasedBody] = []
-    carried_away = 0.0
     for release in releases:
         body = bodies[release.end]
         removed = release.removed_mass(body)
@@ -363,14 +362,13 @@ def apply_releases(
             velocity=end_speed + np.array(release.separation_velocity, dtype=np.float64),
             mu=config.model.earth.mu,
         ))  # fmt: skip
-        # The departing mass takes its translational energy and its share of the end body's spin.
-        carried_away += 0.5 * removed * float(end_speed @ end_speed)
-        carried_away += 0.25 * removed * body.radius**2 * state.spin_rate**2
         bodies[release.end] = _lighter(body, removed)
     lighter = replace(config, end1=bodies[1], end2=bodies[2])
-    dissipated = kinetic_energy(config, state) - kinetic_energy(lighter, state) - carried_away
+    # The departing mass takes exactly its kinetic energy, that of its end's velocity and its share of
+    # the end body's spin, so nothing is dissipated. As T- - T+ - (what it takes) the same zero came out
+    # as rounding of either sign, about 1e-16 of T (-8e-5 J for the demo's throw; issue 11).
     report = _report(event_id, kinds.pop(), [r.end for r in releases], (config, state), (lighter, state),
-                     dissipated, [body.id for body in departing])  # fmt: skip
+                     0.0, [body.id for body in departing])  # fmt: skip
     return EventOutcome(lighter, state, report, tuple(departing))
 
 

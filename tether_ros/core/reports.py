@@ -177,6 +177,40 @@ contact), `velocities.py` (inertial, relative, Sun et al. ideal with `dv` and `a
 `triggers.py` (time, next COM perigee, alignment with the local vertical, state condition),
 `released.py` (departing bodies on Kepler orbits), `sun2017.py` (the Table 1 case).
 
+## How a capture is solved and its dissipated energy computed
+
+A capture is solved for the jump in rates `D = qdot+ - qdot-`:
+`M+ D = sum_p [m_p J_p^T (v_p - v_end-) - I_p phi'- a]`, where `v_end- = J_p qdot-` is the end's velocity
+before, `a . qdot = phi' = theta' + psi'`, and `I_p = m_p r^2 / 2` is the payload's share of the spin
+inertia of an end body of radius `r` (it arrives without spin). This is the impulse equation
+rearranged, with only relative velocities on the right. `M+` is first scaled to unit diagonal,
+`S M+ S` with `S = diag(M+)^-1/2`, and solved by Cholesky (`scipy.linalg.solve`, `assume_a="pos"`): in
+`q` coordinates, metres and radians, its condition number is 1e13 to 1e15, and the plain solve used
+before missed the impulse by up to 2e-9 of its size (`R'` by 1.6e-6 m/s in issue 17's case). An
+end-stop contact is solved the same way: `M[k, k] D_k = M[k, z] z'-` over the kept coordinates `k`,
+`D_z = -z'-`.
+
+The energy dissipated, `T- + sum_p m_p |v_p|^2 / 2 - T+`, is not computed as that difference: with
+kinetic energies of about 1e11 J it lost up to 7e-5 of the result and could come out slightly
+negative (issue 11). By the impulse equation it equals exactly the kinetic energy of the relative
+motion,
+
+    D^T M- D / 2 + sum_p ( m_p |v_p - v_end+|^2 / 2 + I_p phi'+^2 / 2 ),    v_p - v_end+ = (v_p - v_end-) - J_p D,
+
+and that is what is reported. `D^T M- D / 2` is evaluated body by body as a sum of squares: the
+facility (and outrigger) masses moving with the facility, the carried mass (tether and end bodies)
+moving with its own centre, its rotation about that centre with the spin inertias, and the
+outrigger's rotation. Every term is a square times a mass or an inertia, so the reported energy is
+never negative by construction (nothing is clamped) and is right to the rounding of its own size:
+to 1e-12 of itself against a 50-digit solution (tests/core/test_impulse.py) when the payloads arrive
+10 m/s or more off their ends, to 3e-11 at S8's 0.05 m/s. What limits it is the relative velocity
+`v_p - v_end-` itself, known to about 1e-16 of the orbital speed. An end stop's dissipated energy is
+`D^T M D / 2` in the same form. A loss or release dissipates nothing: the departing bodies take
+exactly the kinetic energy of their ends' motion and their share of the spin, so the report is 0
+(as a difference of kinetic energies it was rounding of either sign, about 1e-16 of the tether's).
+
+## Validation against Sun et al. (2017)
+
 The capture case is Sun et al. (2017) Table 1: both payloads captured at the facility's perigee with
 the tether vertical, payload 1 on the perigee of a transfer orbit from the Moon's distance at end 1,
 payload 2 at end 2 with the velocity errors. Each cell of the S8 and S9 tables reads
