@@ -35,3 +35,28 @@ def test_a_wait_timeout_that_is_not_a_finite_non_negative_number_is_a_usage_erro
         main(["sim", str(SCENARIO), "-o", str(tmp_path / "bag"), "--wait-timeout", timeout])
     assert exit_info.value.code == 2
     assert "--wait-timeout: must be a finite number >= 0" in capsys.readouterr().err
+
+
+def test_an_output_that_is_a_dangling_symbolic_link_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (tmp_path / "link").symlink_to(tmp_path / "elsewhere")
+    assert main(["sim", str(SCENARIO), "-o", str(tmp_path / "link"), "--headless"]) == 2
+    assert "link: a symbolic link is already there; refusing to overwrite it" in capsys.readouterr().err
+    assert not (tmp_path / "elsewhere").exists()
+
+
+@pytest.mark.parametrize("output", ["/proc/tether_bag", "/proc/self/tether_bag"])
+def test_an_output_where_no_file_can_be_written_is_refused_before_the_run(
+    output: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["sim", str(SCENARIO), "-o", output, "--headless"]) == 2
+    assert f"{output}: cannot write in /proc" in capsys.readouterr().err
+
+
+def test_an_output_name_too_long_for_the_file_system_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    output = tmp_path / ("n" * 250)  # fits alone, not with the bag's file suffix
+    assert main(["sim", str(SCENARIO), "-o", str(output), "--headless"]) == 2
+    assert "a name is too long for the file system (255 bytes at most" in capsys.readouterr().err

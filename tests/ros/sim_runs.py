@@ -58,6 +58,22 @@ def start_tether(*arguments: str, environment: dict[str, str], new_session: bool
     )
 
 
+def node_pids(runner: subprocess.Popen[str], name: str = "") -> list[int]:
+    """The runner's child processes (its nodes), those whose command line holds ``name``."""
+    found = subprocess.run(["pgrep", "-P", str(runner.pid), "-f", name or "."], capture_output=True, text=True,
+                           check=False)  # fmt: skip
+    return [int(pid) for pid in found.stdout.split()]
+
+
+def alive(pid: int) -> bool:
+    """The process runs (a zombie, ended but not yet reaped by whoever adopted it, does not count)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text(encoding="utf-8")
+    except OSError:
+        return False
+    return stat.rpartition(")")[2].split()[0] != "Z"
+
+
 def messages_by_topic(bag: Path) -> dict[str, list[bytes]]:
     """Raw CDR of every message, per topic, in file order."""
     (mcap_file,) = bag.glob("*.mcap")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import sys
@@ -19,6 +20,7 @@ from tether_ros.core.scenario import Time, load_scenario, scenario_to_yaml
 from tests.ros.sim_runs import (
     RUN_TIMEOUT_S,
     SCENARIOS,
+    node_pids,
     recorded_states,
     short_scenario,
     state_messages,
@@ -79,10 +81,8 @@ def test_a_node_that_dies_mid_run_is_named_and_the_bag_still_reads(
         assert time.monotonic() < deadline, "the run never got going"
         assert runner.poll() is None, "the run ended before the controller was killed"
         time.sleep(0.2)
-    (controller_pid,) = subprocess.run(
-        ["pgrep", "-f", f"controller_node.*{scenario_path}"], capture_output=True, text=True, check=True
-    ).stdout.split()
-    subprocess.run(["kill", f"-{signal.SIGKILL.value}", controller_pid], check=True)
+    (controller_pid,) = node_pids(runner, "controller_node")
+    os.kill(controller_pid, signal.SIGKILL)
     _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
     assert runner.returncode == 1
     assert "controller_node exited with status -9" in stderr
@@ -163,3 +163,16 @@ def test_an_ad_hoc_request_is_forwarded_and_applied_during_a_paced_run(
     states = read_topic(tmp_path / "bag", topics.STATE.name)
     assert states.column("end1_mass")[-1] == 0.0
     assert states.column("event_count")[-1] == 1
+
+
+def test_an_output_path_with_characters_yaml_reads_specially_is_written_exactly_there(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario_path = short_scenario(tmp_path, "s3_motorised_circular", duration_s=20.0)
+    (tmp_path / "bags").mkdir()
+    output = tmp_path / "bags" / "odd: name #1\nsecond line"
+    result = tether("sim", str(scenario_path), "-o", str(output), "-q", environment=ros_environment)
+    assert result.returncode == 0, result.stderr
+    assert str(output) in result.stdout
+    assert [path.name for path in (tmp_path / "bags").iterdir()] == [output.name]
+    assert len(read_topic(output, topics.STATE.name)) == 5

@@ -9,8 +9,10 @@ still reads; 130 means a signal (Ctrl-C, SIGTERM) stopped it, and the bag is clo
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
+import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -87,8 +89,7 @@ def _interrupt_once() -> Iterator[None]:
 def sim(args: argparse.Namespace) -> int:
     """Validate the scenario, then run it."""
     scenario = _load(args.scenario)
-    if args.output.exists():
-        raise UsageError(f"{args.output}: a bag or file is already there; refusing to overwrite it")
+    _check_output(args.output)
     wait_for = _wait_for_topics(args)
     progress = Progress(scenario.duration, enabled=None if not args.quiet else False)
     try:
@@ -112,6 +113,38 @@ def sim(args: argparse.Namespace) -> int:
         raise UsageError(f"invalid scenario {args.scenario}: {error}") from None
     except BagError as error:
         raise UsageError(str(error)) from None
+
+
+BAG_FILE_SUFFIX = "_9999.mcap"
+"""The longest ending the writer gives a bag's file names (``<bag name>_<index>.mcap``)."""
+
+
+def _check_output(output: Path) -> None:
+    """Refuse an output the bag could not be written to, before anything starts.
+
+    Checked: nothing there yet (a dangling symlink counts: writing through it would put the bag elsewhere),
+    a name the file system can hold with the file suffix, and a nearest existing directory that takes files.
+    """
+    if os.path.lexists(output):
+        what = "a symbolic link" if output.is_symlink() else "a bag or file"
+        raise UsageError(f"{output}: {what} is already there; refusing to overwrite it")
+    ancestor = output.absolute().parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise UsageError(f"{output}: {ancestor} is not a directory")
+    try:
+        name_max = os.pathconf(ancestor, "PC_NAME_MAX")
+        with tempfile.TemporaryFile(dir=ancestor):
+            pass
+    except OSError as error:
+        raise UsageError(f"{output}: cannot write in {ancestor}: {error.strerror or error}") from None
+    longest = max(len(os.fsencode(part)) for part in output.parts)
+    if max(longest, len(os.fsencode(output.name + BAG_FILE_SUFFIX))) > name_max:
+        raise UsageError(
+            f"{output}: a name is too long for the file system ({name_max} bytes at most, and the bag's files add "
+            f"{len(BAG_FILE_SUFFIX)} to the last one)"
+        )
 
 
 def _announce(line: str) -> None:

@@ -29,6 +29,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
+import yaml
+
 from tether_ros import topics
 from tether_ros.core.scenario import Scenario
 from tether_ros.runner.domains import Domain, environment_for, run_domain
@@ -36,7 +38,7 @@ from tether_ros.runner.headless import recorded_topics
 from tether_ros.runner.progress import Progress
 from tether_ros.runner.protocol import (
     DEFAULT_WAIT_TIMEOUT_S,
-    EXIT_END_STOP,
+    EARLY_END_STATUSES,
     OUTCOME_PREFIX,
     PROGRESS_PREFIX,
     subscriber_entries,
@@ -49,6 +51,8 @@ POLL_INTERVAL_S = 0.05
 STOP_TIMEOUT_S = 15.0
 """Wall seconds a process gets to exit after SIGINT before it is killed."""
 LOG_TAIL_LINES = 20
+LOG_DIR_NAME_CHARS = 40
+"""Characters of the scenario's name in its log directory's name (a long name must not make it too long)."""
 SIM_TIME_NODES = 3
 """The dynamics, controller and capture-event nodes: each subscribes to /clock (use_sim_time)."""
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
@@ -177,43 +181,64 @@ def subscriber_counts(scenario: Scenario, wait_for: Sequence[str]) -> tuple[dict
     return counts, command
 
 
+class _QuotingDumper(yaml.SafeDumper):
+    """Every string double-quoted: rcl reads a quoted scalar as a string, whatever characters it holds."""
+
+
+_QuotingDumper.add_representer(
+    str, lambda dumper, text: dumper.represent_scalar("tag:yaml.org,2002:str", text, style='"')
+)
+
+Parameters = dict[str, str | int | float | bool | list[str]]
+
+
+def write_parameters_file(path: Path, node_name: str, parameters: Parameters) -> Path:
+    """A ROS parameter file for ``node_name``: paths and names reach the node as written, with no YAML
+    reading of ``-p name:=value`` in between (which would cut ``a #b`` to ``a``)."""
+    document = {node_name: {"ros__parameters": parameters}}
+    path.write_text(yaml.dump(document, Dumper=_QuotingDumper, allow_unicode=True), encoding="utf-8")
+    return path
+
+
 def node_processes(
     scenario_path: Path, scenario: Scenario, output: Path, log_dir: Path, options: RunOptions = RunOptions()
 ) -> list[NodeProcess]:
     """The four processes in start order, with the parameters that make them a lockstep run."""
-    scenario_arg = f"scenario:={scenario_path.resolve()}"
+    scenario_file = str(scenario_path.resolve())
 
-    def node(name: str, *parameters: str) -> NodeProcess:
-        arguments = ["--ros-args"]
-        for parameter in parameters:
-            arguments += ["-p", parameter]
-        return NodeProcess(name, [str(executable(name)), *arguments], log_dir / f"{name}.log")
+    def node(name: str, parameters: Parameters) -> NodeProcess:
+        parameters_file = write_parameters_file(log_dir / f"{name}.params.yaml", name, parameters)
+        command = [str(executable(name)), "--ros-args", "--params-file", str(parameters_file)]
+        return NodeProcess(name, command, log_dir / f"{name}.log")
 
     record = scenario.record
-    recorder_parameters = [
-        f"output:={output.resolve()}",
-        f"scenario_name:={scenario.name}",
-        f"scenario_file:={scenario_path.resolve()}",
-        f"compression:={record.compression}",
-    ]
+    recorder: Parameters = {
+        "output": str(output.absolute()),
+        "scenario_name": scenario.name,
+        "scenario_file": scenario_file,
+        "compression": record.compression,
+    }
     if record.topics != "all":
-        recorder_parameters.append(f"topics:=[{','.join(record.topics)}]")
+        recorder["topics"] = list(record.topics)
     dynamics_subscribers, command_subscribers = subscriber_counts(scenario, options.wait_for)
-    timeout = f"{options.wait_timeout_s:.9f}"  # always with a point: ROS reads it as a double
+    timeout = float(options.wait_timeout_s)
     return [
-        node("recorder", *recorder_parameters),
+        node("recorder", recorder),
         node(
-            "controller_node", scenario_arg, f"command_subscribers:={command_subscribers}", f"hold_timeout:={timeout}"
+            "controller_node",
+            {"scenario": scenario_file, "command_subscribers": command_subscribers, "hold_timeout": timeout},
         ),
-        node("capture_event_node", scenario_arg),
+        node("capture_event_node", {"scenario": scenario_file}),
         node(
             "dynamics_node",
-            scenario_arg,
-            f"subscribers:=[{','.join(subscriber_entries(dynamics_subscribers))}]",
-            f"expected_event_requests:={len(scenario.events)}",
-            f"startup_timeout:={timeout}",
-            f"command_timeout:={timeout}",
-            "progress_interval:=0.5",
+            {
+                "scenario": scenario_file,
+                "subscribers": subscriber_entries(dynamics_subscribers),
+                "expected_event_requests": len(scenario.events),
+                "startup_timeout": timeout,
+                "command_timeout": timeout,
+                "progress_interval": 0.5,
+            },
         ),
     ]
 
@@ -254,14 +279,23 @@ def _stop_on_signals() -> Iterator[_StopRequest]:
 
 
 def _bag_state(output: Path, recorder_status: int | None) -> str:
-    """What is true of the bag once the recorder has stopped with ``recorder_status``."""
-    if recorder_status == 0 and (output / "metadata.yaml").is_file():
-        return f"the bag {output} is closed"
+    """What is true of the bag once the recorder has stopped with ``recorder_status``: read, not assumed."""
+    from tether_ros.bags.errors import BagError
+    from tether_ros.bags.reader import BagReader
+
     if not output.exists():
         return f"no bag was written at {output}"
+    try:
+        checks = BagReader(output).check_files()
+    except (BagError, OSError) as error:
+        checks, problem = [], str(error)
+    else:
+        problem = next((check.describe() for check in checks if not check.complete), "")
+    if recorder_status == 0 and checks and not problem:
+        return f"the bag {output} is closed ({sum(check.readable_messages for check in checks):,} messages)"
     return (
-        f"the recorder exited with status {recorder_status}, so the bag {output} may not be closed: "
-        f"`tether bag repair {output}` recovers what it holds"
+        f"the recorder exited with status {recorder_status} and the bag {output} is not closed"
+        f"{': ' + problem if problem else ''}; `tether bag repair {output}` recovers what it holds"
     )
 
 
@@ -297,7 +331,7 @@ def _run(
     environment = environment_for(domain)
     environment.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     environment["PYTHONUNBUFFERED"] = "1"
-    log_dir = Path(tempfile.mkdtemp(prefix=f"tether_sim_{scenario.name}_"))
+    log_dir = Path(tempfile.mkdtemp(prefix=f"tether_sim_{scenario.name[:LOG_DIR_NAME_CHARS]}_"))
     processes = node_processes(scenario_path, scenario, output, log_dir, options)
     dynamics = processes[-1]
     started = time.monotonic()
@@ -342,7 +376,7 @@ def _failed(culprit: NodeProcess, processes: Sequence[NodeProcess], output: Path
     status = culprit.returncode
     statuses = _stop_all(processes)
     outcome = culprit.outcome()
-    if status == EXIT_END_STOP and outcome is not None:
+    if status in EARLY_END_STATUSES and outcome is not None:
         what = f"the run ended early: {outcome}"
     elif outcome is not None:
         what = f"{culprit.name} stopped the run: {outcome}"
