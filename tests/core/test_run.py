@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from tether_ros.core.build import build_run
-from tether_ros.core.run import Run, RunFinishedError, RunStatus
+from tether_ros.core.run import Run, RunFinishedError, RunStatus, stop_description
 from tether_ros.core.scenario import Event, Scenario, Velocity, load_scenario
 from tether_ros.core.state import Controls
 
@@ -66,7 +66,7 @@ def test_a_perigee_triggered_release_happens_at_the_centre_of_mass_perigee() -> 
     assert math.cos(event.com_orbit_before.true_anomaly) == pytest.approx(1.0, abs=1e-9)
 
 
-def test_a_refused_event_is_recorded_and_the_run_goes_on() -> None:
+def test_a_refused_event_ends_the_run_at_its_instant_with_the_reason() -> None:
     capture = Event(
         id="again", kind="capture", end=1, mass=100.0, velocity=Velocity(mode="relative", vector=[0.0, 0.0])
     )
@@ -76,7 +76,12 @@ def test_a_refused_event_is_recorded_and_the_run_goes_on() -> None:
     assert refusal.id == "again"
     assert "add_mass" in refusal.reason
     assert report.events == ()
-    assert run.status is RunStatus.RUNNING
+    assert run.status is RunStatus.EVENT_REFUSED
+    assert report.status is RunStatus.EVENT_REFUSED
+    assert run.refusal == refusal
+    description = stop_description(run)
+    assert description.startswith("event 'again' was refused at t = 0.000000 s (during step 1): ")
+    assert "add_mass" in description
 
 
 def test_reaching_an_end_stop_ends_the_run_exactly_at_the_stop() -> None:

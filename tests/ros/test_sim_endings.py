@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import os
 import signal
-import subprocess
 import time
 from pathlib import Path
 from typing import Any
@@ -15,7 +14,16 @@ from tether_ros import topics
 from tether_ros.bags.analysis import read_topic
 from tether_ros.bags.reader import BagReader
 
-from tests.ros.sim_runs import RUN_TIMEOUT_S, scenario_variant, short_scenario, start_tether, tether, wait_for_states
+from tests.ros.sim_runs import (
+    RUN_TIMEOUT_S,
+    alive,
+    node_pids,
+    scenario_variant,
+    short_scenario,
+    start_tether,
+    tether,
+    wait_for_states,
+)
 
 NODE_EXIT_TIMEOUT_S = 30.0
 
@@ -45,6 +53,22 @@ def test_an_end_stop_is_told_as_such_with_when_where_and_what_to_change(
     assert "exited with status" not in result.stderr
     assert "Traceback" not in result.stderr
     assert len(read_topic(tmp_path / "bag", topics.STATE.name)) == 16
+
+
+def test_an_event_the_core_refuses_ends_a_dds_run_with_the_reason(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    def refused_loss(document: dict[str, Any]) -> None:
+        document["duration"] = 60.0
+        document["events"] = [{"id": "huge_loss", "kind": "loss", "end": 2, "trigger": "time", "time": 20.0,
+                               "mass": 1.0e9}]  # fmt: skip
+
+    scenario = scenario_variant(tmp_path, "s6_loss_circular_50", "refused.yaml", refused_loss)
+    result = tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "-q", environment=ros_environment)
+    assert result.returncode == 1
+    assert "the run ended early: event 'huge_loss' was refused at t = 20.000000 s (during step 20)" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert len(read_topic(tmp_path / "bag", topics.STATE.name)) == 21
 
 
 def test_ctrl_c_stops_the_run_with_one_line_and_the_bag_closed(
@@ -92,24 +116,19 @@ def test_a_headless_run_ended_by_sigterm_says_so_and_closes_its_bag(
     assert reader.metadata.custom_data["tether_ros.status"] == "interrupted"
 
 
-def node_processes_of(scenario: Path) -> list[str]:
-    found = subprocess.run(["pgrep", "-f", f"scenario:={scenario}"], capture_output=True, text=True, check=False)
-    return found.stdout.split()
-
-
 def test_the_nodes_end_with_their_runner_even_when_it_is_killed_and_the_bag_is_closed(
     tmp_path: Path, ros_environment: dict[str, str]
 ) -> None:
     scenario = short_scenario(tmp_path, duration_s=3000.0)
     runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), environment=ros_environment)
     wait_for_states(tmp_path / "bag", 10, runner)
+    nodes = node_pids(runner)
+    assert len(nodes) == 4
     runner.kill()
     runner.communicate(timeout=RUN_TIMEOUT_S)
     deadline = time.monotonic() + NODE_EXIT_TIMEOUT_S
-    while node_processes_of(scenario) and time.monotonic() < deadline:
+    while any(alive(pid) for pid in nodes) and time.monotonic() < deadline:
         time.sleep(0.2)
-    assert node_processes_of(scenario) == []
-    recorder_left = subprocess.run(["pgrep", "-f", f"output:={tmp_path / 'bag'}"], capture_output=True, check=False)
-    assert recorder_left.returncode == 1, "the recorder outlived its runner"
+    assert [pid for pid in nodes if alive(pid)] == [], "nodes outlived their runner"
     states = read_topic(tmp_path / "bag", topics.STATE.name)
     assert len(states) >= 10

@@ -91,3 +91,22 @@ def test_the_spin_rate_mode_reaches_its_target_within_the_torque_and_power_limit
     # lvlh reaction: the motor's power is tau * psi_dot, with psi_dot at the start of the step.
     assert np.max(np.abs(torque[1:] * psi_dot[:-1])) <= 1.0e5 * (1.0 + 1e-12)
     assert state.column("spin_rate")[-1] == pytest.approx(target, rel=0.01)
+
+
+def test_an_event_the_core_refuses_ends_a_headless_run_with_the_reason(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from tether_ros.cli.main import main
+    from tether_ros.core.scenario import Event, scenario_to_yaml
+
+    too_much = Event(id="huge_loss", kind="loss", end=2, trigger="time", time=20.0, mass=1.0e9)
+    scenario = shortened("s6_loss_circular_50", 60.0).model_copy(update={"events": [too_much]})
+    path = tmp_path / "refused.yaml"
+    path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
+    status = main(["sim", str(path), "-o", str(tmp_path / "bag"), "--headless", "-q"])
+    assert status == 1
+    stderr = capsys.readouterr().err
+    assert "the run ended early: event 'huge_loss' was refused at t = 20.000000 s (during step 20)" in stderr
+    reader = BagReader(tmp_path / "bag")
+    assert reader.metadata.custom_data["tether_ros.status"] == "event_refused"
+    assert reader.topic(topics.STATE.name).message_count == 21

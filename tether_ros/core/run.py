@@ -37,6 +37,8 @@ class RunStatus(StrEnum):
     """Every control step of the scenario was integrated."""
     END_STOP = "end_stop"
     """The facility reached an axial end stop; the simulator never integrates past one."""
+    EVENT_REFUSED = "event_refused"
+    """An event could not be applied when its trigger came: the run would no longer be the one asked for."""
 
 
 class RunFinishedError(RuntimeError):
@@ -91,6 +93,8 @@ class Run:
     """Every body that has left the tether, in order."""
     end_stop_side: int = 0
     """+1 (z = +z_max, the end-1 side) or -1 (the end-2 side) once the run ended at an end stop, else 0."""
+    refusal: EventRefusal | None = None
+    """The event whose refusal ended the run (status EVENT_REFUSED)."""
     _cruise: Cruise | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -169,8 +173,10 @@ class Run:
                 try:
                     outcome = apply_group(self.configuration, self.state, group)
                 except EventRefusedError as error:
-                    refusals.append(EventRefusal(group.id, self.state.time, str(error)))
-                    continue
+                    self.refusal = EventRefusal(group.id, self.state.time, str(error))
+                    refusals.append(self.refusal)
+                    self.status = RunStatus.EVENT_REFUSED
+                    break
                 self.configuration, self.state = outcome.configuration, outcome.state
                 self.event_count += 1
                 applied.append(outcome.report)
@@ -226,8 +232,21 @@ class Run:
         )
 
 
-def end_stop_description(run: Run) -> str:
-    """What a user reads when ``run`` ended at an end stop: when, at which side, and what to change."""
+def stop_description(run: Run) -> str:
+    """What a user reads when ``run`` ended early ('' if it did not): what happened, when, what to change."""
+    if run.status is RunStatus.END_STOP:
+        return _end_stop_description(run)
+    if run.status is RunStatus.EVENT_REFUSED and run.refusal is not None:
+        refusal = run.refusal
+        return (
+            f"event {refusal.id!r} was refused at t = {refusal.time:,.6f} s (during step {run.step}): "
+            f"{refusal.reason}; the run stops there, since going on would no longer run the scenario asked for"
+        )
+    return ""
+
+
+def _end_stop_description(run: Run) -> str:
+    """When, at which side, and what to change."""
     z_max = run.configuration.model.limits.z_max
     side = "end-1" if run.end_stop_side > 0 else "end-2"
     return (

@@ -10,7 +10,8 @@ At the end it waits until every subscriber has acknowledged every message, then 
 Every wait is bounded (``startup_timeout``, ``command_timeout``), and the node refuses to share its topics
 with another run: a second publisher of a topic it publishes, or more than one on a topic it reads, stops it.
 Exit statuses (``tether_ros.runner.protocol``): 0 the scenario ran to its end, 3 the facility reached an end
-stop, 4 a wait ran out, 5 another publisher in the domain; the reason is printed on an ``OUTCOME`` line.
+stop, 4 a wait ran out, 5 another publisher in the domain, 6 an event was refused; the reason is printed on
+an ``OUTCOME`` line.
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ from tether_ros import cdr, convert, topics
 from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.core.build import build_run
 from tether_ros.core.errors import ModelParameterError, StateValueError
-from tether_ros.core.run import Run, RunStatus, StepReport, end_stop_description
+from tether_ros.core.run import Run, RunStatus, StepReport, stop_description
 from tether_ros.core.scenario import ScenarioError
 from tether_ros.core.state import Controls
 from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
@@ -50,6 +51,7 @@ from tether_ros.runner import outbox
 from tether_ros.runner.protocol import (
     DEFAULT_WAIT_TIMEOUT_S,
     EXIT_END_STOP,
+    EXIT_EVENT_REFUSED,
     EXIT_FOREIGN,
     EXIT_OK,
     EXIT_TIMED_OUT,
@@ -66,6 +68,7 @@ WATCH_PERIOD_S = 0.5
 _COMMAND_CODEC = cdr.codec(topics.COMMAND.type_name)
 _READ_COMMAND = itemgetter(*(_COMMAND_CODEC.index(name) for name in ("step", "motor_torque", "axial_force")))
 WAIT_REPORT_INTERVAL_S = 5.0
+EARLY_END_EXITS = {RunStatus.END_STOP: EXIT_END_STOP, RunStatus.EVENT_REFUSED: EXIT_EVENT_REFUSED}
 
 PARAMETERS = (
     ("scenario", "path of the scenario YAML (bodies, orbit, duration, control step, events)"),
@@ -290,7 +293,7 @@ class DynamicsNode(Node):
         if status is RunStatus.COMPLETED:
             self.exit_code = EXIT_OK
         else:
-            stop_node(self, EXIT_END_STOP, end_stop_description(self.run))
+            stop_node(self, EARLY_END_EXITS[status], stop_description(self.run))
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -19,7 +19,7 @@ from tether_ros.bags.writer import BagWriter, WriterOptions
 from tether_ros.convert import EVENT_KINDS
 from tether_ros.core.build import build_run
 from tether_ros.core.control import Controller
-from tether_ros.core.run import EventRefusal, Run, RunStatus, end_stop_description
+from tether_ros.core.run import EventRefusal, Run, RunStatus, stop_description
 from tether_ros.core.scenario import Scenario, scenario_to_yaml
 from tether_ros.core.state import Controls
 from tether_ros.runner import outbox
@@ -134,6 +134,6 @@ def run_headless(scenario: Scenario, output: Path | str, progress: Progress | No
         events=run.event_count,
         message_count=bag.message_count,
         refusals=tuple(refusals),
-        stop_reason=end_stop_description(run) if run.status is RunStatus.END_STOP else "",
+        stop_reason=stop_description(run),
         interrupted=interrupted,
     )

@@ -18,6 +18,10 @@ EXIT_TIMED_OUT = 4
 """A bounded wait ran out (subscribers, event requests, a command)."""
 EXIT_FOREIGN = 5
 """Another run (or another program) publishes on this run's topics in its ROS domain."""
+EXIT_EVENT_REFUSED = 6
+"""An event could not be applied when its trigger came: the run ended early, as the core requires."""
+EARLY_END_STATUSES = (EXIT_END_STOP, EXIT_EVENT_REFUSED)
+"""Statuses of a run the model itself ended early (not a failure of the software)."""
 
 DEFAULT_WAIT_TIMEOUT_S = 60.0
 """Wall seconds a node waits for subscribers, event requests or a command before it gives up."""
