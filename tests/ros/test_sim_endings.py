@@ -132,3 +132,36 @@ def test_the_nodes_end_with_their_runner_even_when_it_is_killed_and_the_bag_is_c
     assert [pid for pid in nodes if alive(pid)] == [], "nodes outlived their runner"
     states = read_topic(tmp_path / "bag", topics.STATE.name)
     assert len(states) >= 10
+
+
+def test_a_stopped_controller_ends_a_lockstep_run_after_the_command_timeout_with_its_reason(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario = short_scenario(tmp_path, duration_s=3000.0)
+    runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "--wait-timeout", "3", "-q",
+                          environment=ros_environment)  # fmt: skip
+    wait_for_states(tmp_path / "bag", 10, runner)
+    (controller,) = node_pids(runner, "controller_node")
+    os.kill(controller, signal.SIGSTOP)
+    _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
+    assert runner.returncode == 1, stderr
+    assert "dynamics_node stopped the run: no command for step" in stderr
+    assert "is the controller running?" in stderr
+    assert f"the bag {tmp_path / 'bag'} is closed" in stderr
+    assert not alive(controller)
+
+
+def test_a_killed_recorder_is_named_and_the_bag_is_not_called_closed(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario = short_scenario(tmp_path, duration_s=3000.0)
+    runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "-q", environment=ros_environment)
+    wait_for_states(tmp_path / "bag", 10, runner)
+    (recorder,) = node_pids(runner, "recorder")
+    os.kill(recorder, signal.SIGKILL)
+    _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
+    assert runner.returncode == 1, stderr
+    assert "recorder exited with status -9 before the run completed" in stderr
+    assert "is closed" not in stderr
+    assert "is not closed" in stderr
+    assert f"`tether bag repair {tmp_path / 'bag'}` recovers what it holds" in stderr

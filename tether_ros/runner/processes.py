@@ -127,6 +127,7 @@ class NodeProcess:
             return None
         if self.process.poll() is None:
             self.process.send_signal(signal.SIGINT)
+            self.process.send_signal(signal.SIGCONT)  # a stopped process (SIGSTOP) takes its SIGINT only then
             try:
                 self.process.wait(STOP_TIMEOUT_S)
             except subprocess.TimeoutExpired:
