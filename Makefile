@@ -7,9 +7,10 @@
 #   make demo       the cislunar exchange of scenarios/demo.yaml through every node into bags/demo
 #   make report     run every validation case and write docs/validation/report.md with its figures
 #
-# pytest runs on PYTEST_JOBS processes (pytest-xdist; 0: in this process), each test module on one of
-# them so that its module-scoped fixtures are built once; every ROS test reserves a ROS_DOMAIN_ID of
-# its own (tests/ros/conftest.py), so tests on different processes never share one.
+# pytest runs on PYTEST_JOBS processes (pytest-xdist; 0: in this process), each test module whole on
+# one of them, so that its module-scoped fixtures are built once, and the ROS tests one after another
+# (wall-clock paced runs starve each other on 2 cores; tests/conftest.py). Each ROS test also reserves
+# a ROS_DOMAIN_ID of its own (tests/ros/conftest.py), so no two runs ever share one.
 #
 # Each step leaves a stamp in .stamps/ that depends on the step's inputs, so a second `make test`
 # rebuilds nothing and goes straight to the checks. tether_ros is installed with --symlink-install:
