@@ -47,8 +47,8 @@ PYTEST := python -m pytest -n $(PYTEST_JOBS) --dist loadscope
 FAST_TESTS := -m "not slow and not ros"
 
 # colcon warns about every AMENT_PREFIX_PATH entry without a local_setup.* script, and the venv is one
-# (the ROS 2 wheels' prefix, the underlay). These scripts hold only a comment: scripts/env.bash sets the venv's
-# environment. colcon then chains them into install/setup.*, as it would /opt/ros/jazzy's.
+# (the ROS 2 wheels' prefix, the underlay). These scripts hold only a comment, as scripts/env.bash sets
+# the venv's environment; colcon chains them into install/setup.*, as it would /opt/ros/jazzy's.
 VENV_SETUP_SCRIPTS := $(VENV)/local_setup.sh $(VENV)/local_setup.bash
 
 .PHONY: venv build lint typecheck test test-fast bench demo report clean distclean constraints
