@@ -18,7 +18,7 @@ import pytest
 from tether_ros.core import run as run_module
 from tether_ros.core.build import build_run
 from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
-from tether_ros.core.events import Capture, EventOutcome, apply_captures, end_stop_impact
+from tether_ros.core.events import Capture, EventOutcome, apply_captures, end_stop_impact, motion_energy
 from tether_ros.core.kinematics import end_velocity, linear_momentum
 from tether_ros.core.model import (
     ActuatorLimits,
@@ -37,7 +37,7 @@ from tether_ros.core.state import Controls, MotionState, StateLayout
 from tether_ros.core.tether import UniformTether
 from tether_ros.core.velocities import IdealCapture, RelativeVelocity, payload_velocity
 
-from tests.core.impulse_reference import Exact, ExactCapture, Payload, exact_capture, exact_end_stop
+from tests.core.impulse_reference import Exact, ExactCapture, Payload, exact_capture, exact_end_stop, mass_matrix
 
 RESIDUAL_TOLERANCE = 1e-9
 """Of each row's scale: the impulse equation's residual for the simulator's rates after."""
@@ -173,6 +173,20 @@ def test_random_captures_report_the_exact_dissipated_energy(case: CaptureCase) -
     reported = outcome.report.energy_dissipated
     assert reported >= 0.0
     assert abs(reported - exact.dissipated) <= ENERGY_TOLERANCE * exact.dissipated
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_the_sum_of_squares_kinetic_energy_is_the_mass_matrix_quadratic_form(seed: int) -> None:
+    """The body-by-body form that the dissipation uses, at rate jumps of a capture's size, any psi and z."""
+    rng = np.random.default_rng(seed)
+    config = random_configuration(rng, axial=True, outrigger=bool(seed % 2))
+    state = random_state(rng, config)
+    rates = np.array([rng.normal(0.0, 1.0), rng.normal(0.0, 1e-7), rng.normal(0.0, 1e-4), rng.normal(0.0, 1.0),
+                      rng.normal(0.0, 1e-3) if config.model.outrigger is not None else 0.0])  # fmt: skip
+    matrix = mass_matrix(config, state)
+    exact = mpmath.fsum(mpmath.mpf(float(rates[i])) * matrix[i][j] * mpmath.mpf(float(rates[j]))
+                        for i in range(5) for j in range(5)) / 2  # fmt: skip
+    assert abs(motion_energy(config, state.coordinates, rates) - exact) <= 1e-13 * exact
 
 
 def test_ideal_captures_never_report_a_negative_dissipation() -> None:
