@@ -79,15 +79,15 @@ def test_tether_without_a_verb_is_a_usage_error(tmp_path: Path) -> None:
     assert "usage: tether" in completed.stderr
 
 
-@pytest.mark.parametrize("verb", ["play", "bag", "version"])
-def test_every_option_with_a_default_names_it_in_its_help(verb: str) -> None:
+def test_every_option_with_a_default_names_it_in_its_help() -> None:
+    # None, False (a flag) and an empty list (an option that may be repeated) are no default to name.
     missing = [
         f"{parser.prog} {'/'.join(action.option_strings)}"
-        for parser in every_parser(subparsers_of(build_parser())[verb])
+        for parser in every_parser(build_parser())
         for action in parser._actions
         if action.option_strings
-        and action.default not in (None, False, argparse.SUPPRESS)
-        and "(default: " not in (action.help or "")
+        and action.default not in (None, False, [], argparse.SUPPRESS)
+        and "default: " not in (action.help or "")
     ]
     assert missing == []
 
