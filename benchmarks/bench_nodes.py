@@ -1,10 +1,13 @@
-"""The lockstep loop through every node and the recorder, against a bare rclpy round trip, in one run.
+"""The lockstep loop through every node and the recorder, against what one round trip plus the physics allow.
 
 Each control step of a lockstep run is one round trip between the dynamics node and the controller (state
-out, command back), plus the integration, the derived outputs and the messages for the recorder. The ratio
-of the loop's steps per wall second to the bare round trips per second of a publisher/subscriber pair on
-the same machine shows what the simulator adds to DDS. Prints numbers, asserts nothing. The loop's rate
-is the dynamics node's own count (first step to last); the end-of-run acknowledgement wait is not in it.
+out, command back) plus the work of the step: the integration, the derived outputs, the control law and the
+packing of the step's messages. The loop can go no faster than one bare round trip (a publisher/subscriber
+pair on the same machine) followed by that work done in one process, so the reference rate is
+``1 / (1 / bare round trips per s + work s per step)``, both measured in this run, and the ratio of the loop
+to it shows what the node design adds (the recorder, the extra messages, the clock). Prints numbers,
+asserts nothing. The loop's rate is the dynamics node's own count (first step to last); start-up and the
+end-of-run acknowledgement wait are not in it.
 """
 
 from __future__ import annotations
@@ -18,30 +21,36 @@ import tempfile
 import time
 from pathlib import Path
 
-from tether_ros.core.scenario import load_scenario, scenario_to_yaml
+from tether_ros import cdr, convert, topics
+from tether_ros.core.build import build_run
+from tether_ros.core.control import Controller
+from tether_ros.core.run import Run
+from tether_ros.core.scenario import Scenario, load_scenario, scenario_to_yaml
+from tether_ros.core.state import Controls
+from tether_ros.runner import outbox
+from tether_ros.runner.domains import reserved_domain_id
 from tether_ros.runner.processes import node_processes
 
 ROOT = Path(__file__).resolve().parents[1]
 ROUND_TRIPS = 10000
 LOOP_STEPS = 10000
 REPEATS = 3
-DOMAIN_ID = os.environ.get("TETHER_BENCH_DOMAIN_ID", "97")
 STEPS_LINE = re.compile(r"(\d+) steps in ([0-9.]+) s wall")
 
 
-def environment() -> dict[str, str]:
-    env = dict(os.environ, ROS_DOMAIN_ID=DOMAIN_ID, PYTHONUNBUFFERED="1")
+def environment(domain_id: int) -> dict[str, str]:
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED="1")
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     return env
 
 
-def bare_round_trips_per_s() -> float:
+def bare_round_trips_per_s(domain_id: int) -> float:
     peer = str(ROOT / "benchmarks" / "pingpong_peer.py")
-    pong = subprocess.Popen([sys.executable, peer, "pong"], env=environment())
+    pong = subprocess.Popen([sys.executable, peer, "pong"], env=environment(domain_id))
     try:
         output = subprocess.run(
-            [sys.executable, peer, "ping", str(ROUND_TRIPS)], env=environment(), capture_output=True, text=True,
-            timeout=120, check=True,
+            [sys.executable, peer, "ping", str(ROUND_TRIPS)], env=environment(domain_id), capture_output=True,
+            text=True, timeout=120, check=True,
         ).stdout  # fmt: skip
     finally:
         pong.kill()
@@ -50,17 +59,38 @@ def bare_round_trips_per_s() -> float:
     return int(count) / float(seconds)
 
 
-def loop_steps_per_s(work_dir: Path) -> float:
-    """Steps per wall second of the dynamics node's loop (start-up excluded), recorder running."""
-    scenario = load_scenario(ROOT / "scenarios" / "s1_hanging.yaml").model_copy(
+def loop_scenario() -> Scenario:
+    return load_scenario(ROOT / "scenarios" / "s1_hanging.yaml").model_copy(
         update={"name": "bench_lockstep", "duration": LOOP_STEPS * 0.1, "control_step": 0.1}
     )
+
+
+def work_s_per_step() -> float:
+    """Wall seconds per step of everything but DDS, in one process: control law, step, messages packed."""
+    scenario = loop_scenario()
+    setup = build_run(scenario)
+    run, controller = Run(setup, schedule_scenario_events=False), Controller(setup.controller)
+    encoders = {topic.name: cdr.encoder(topic.type_name) for topic in topics.ALL_TOPICS}
+    command_codec = cdr.codec(topics.COMMAND.type_name)
+    started = time.perf_counter()
+    while run.step < run.step_count:
+        command = controller.command(run.control_inputs(), scenario.control_step)
+        command_codec.encode(convert.command_fields(command, run.step + 1, run.time_ns))
+        report = run.advance(Controls(command.motor_torque, command.axial_force))
+        for topic, fields in outbox.boundary_messages(run, report):
+            encoders[topic.name](fields)
+    return (time.perf_counter() - started) / run.step
+
+
+def loop_steps_per_s(work_dir: Path, domain_id: int) -> float:
+    """Steps per wall second of the dynamics node's loop (start-up excluded), recorder running."""
+    scenario = loop_scenario()
     scenario_path = work_dir / "bench_lockstep.yaml"
     scenario_path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
     bag = work_dir / f"bag_{time.monotonic_ns()}"
     processes = node_processes(scenario_path, scenario, bag, work_dir)
     for process in processes:
-        process.start(environment())
+        process.start(environment(domain_id))
     dynamics = processes[-1]
     assert dynamics.process is not None
     dynamics.process.wait(timeout=300)
@@ -73,23 +103,27 @@ def loop_steps_per_s(work_dir: Path) -> float:
 
 
 def main() -> None:
-    # The two are measured in turn, REPEATS times, so that each ratio compares runs seconds apart: this
+    # The three are measured in turn, REPEATS times, so that each ratio compares runs seconds apart: this
     # machine's speed drifts by 2x over minutes, which would swamp a ratio of one run of each.
-    pairs: list[tuple[float, float]] = []
-    with tempfile.TemporaryDirectory(prefix="bench_nodes_") as directory:
+    rows: list[tuple[float, float, float]] = []
+    with reserved_domain_id() as domain_id, tempfile.TemporaryDirectory(prefix="bench_nodes_") as directory:
         for repeat in range(REPEATS):
-            bare = bare_round_trips_per_s()
-            loop = loop_steps_per_s(Path(directory))
-            pairs.append((bare, loop))
-            print(f"run {repeat + 1}: bare rclpy round trips {bare:7.1f} /s, lockstep loop {loop:7.1f} steps/s, "
-                  f"ratio {loop / bare:.2f}", flush=True)  # fmt: skip
-    ratios = sorted(loop / bare for bare, loop in pairs)
-    bare_median = statistics.median(bare for bare, _ in pairs)
-    loop_median = statistics.median(loop for _, loop in pairs)
-    print(f"bare rclpy round trips (TetherCommand, reliable, 2 processes): median {bare_median:8.1f} /s")
-    print(f"lockstep loop, 3 nodes + recorder (S1, {LOOP_STEPS} steps of 0.1 s): median {loop_median:8.1f} steps/s")
-    print(f"full loop / bare round trip: median {statistics.median(ratios):.2f} of {REPEATS} pairs "
-          f"(range {ratios[0]:.2f}-{ratios[-1]:.2f}; goal >= 0.6)")  # fmt: skip
+            bare = bare_round_trips_per_s(domain_id)
+            work = work_s_per_step()
+            loop = loop_steps_per_s(Path(directory), domain_id)
+            allowed = 1.0 / (1.0 / bare + work)
+            rows.append((bare, work, loop))
+            print(f"run {repeat + 1}: bare rclpy round trips {bare:7.1f} /s, work {work * 1e6:6.1f} us/step, "
+                  f"allowed {allowed:7.1f} steps/s, lockstep loop {loop:7.1f} steps/s, ratio {loop / allowed:.2f} "
+                  f"(of a bare round trip: {loop / bare:.2f})", flush=True)  # fmt: skip
+    ratios = sorted(loop / (1.0 / (1.0 / bare + work)) for bare, work, loop in rows)
+    print(f"bare rclpy round trips (TetherCommand, reliable, 2 processes): median "
+          f"{statistics.median(bare for bare, _, _ in rows):8.1f} /s")  # fmt: skip
+    print(f"work of a step in one process: median {statistics.median(work for _, work, _ in rows) * 1e6:6.1f} us")
+    print(f"lockstep loop, 3 nodes + recorder (S1, {LOOP_STEPS} steps of 0.1 s): median "
+          f"{statistics.median(loop for _, _, loop in rows):8.1f} steps/s")  # fmt: skip
+    print(f"full loop / (one round trip + the work): median {statistics.median(ratios):.2f} of {REPEATS} "
+          f"(range {ratios[0]:.2f}-{ratios[-1]:.2f}; about 0.9 at the start of this measure)")  # fmt: skip
 
 
 if __name__ == "__main__":
