@@ -58,7 +58,7 @@ def test_exponents_without_a_dot_are_read_as_numbers() -> None:
 @pytest.mark.parametrize(
     ("section", "change", "expected"),
     [
-        ("facility", {"mass": -1.0}, "facility.mass: Input should be greater than 0"),
+        ("facility", {"mass": -1.0}, "facility.mass: Input should be greater than or equal to 0.001"),
         ("facility", {"mass": "5000"}, "facility.mass: Input should be a valid number"),
         ("facility", {"mass": math.nan}, "facility.mass: Input should be a finite number"),
         ("facility", {"colour": "red"}, "facility.colour: unknown key"),

@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeVar
+
+import numpy as np
 
 from tether_ros.core import scenario as schema
-from tether_ros.core.control import AxialResetGains, ControllerConfig, SpinRateGains
+from tether_ros.core.control import AxialResetGains, ControlError, ControllerConfig, SpinRateGains
+from tether_ros.core.errors import ParameterError
 from tether_ros.core.initial import state_from_com_orbit, state_from_coordinates
 from tether_ros.core.integrator import IntegratorSettings
+from tether_ros.core.kinematics import com_position_and_velocity
 from tether_ros.core.model import (
     ActuatorLimits,
     Configuration,
@@ -19,6 +25,7 @@ from tether_ros.core.model import (
     Outrigger,
     TetherModel,
 )
+from tether_ros.core.orbits import EARTH_RADIUS_M, elements_from_state
 from tether_ros.core.state import MotionState
 from tether_ros.core.tether import TaperedTether, Tether, UniformTether
 
@@ -117,14 +124,96 @@ def build_controller(scenario: schema.Scenario) -> ControllerConfig:
     )
 
 
-def build_run(scenario: schema.Scenario) -> RunSetup:
-    """Core objects for ``scenario``; core validation errors propagate with the parameter's name."""
-    configuration = build_configuration(scenario)
+BUILD_ERRORS = (ParameterError, ControlError, np.linalg.LinAlgError, ArithmeticError)
+"""What building the core objects can raise on a scenario the schema let through (ArithmeticError: overflow,
+division by zero); each is reported as a :class:`~tether_ros.core.scenario.ScenarioError`."""
+
+_Built = TypeVar("_Built")
+
+
+def build_run(scenario: schema.Scenario, source: str = "<scenario>") -> RunSetup:
+    """Core objects for ``scenario``, checked against the bounds that need the model.
+
+    Raises :class:`~tether_ros.core.scenario.ScenarioError` naming the key, whatever the core refuses, so
+    that a caller validates a scenario completely by loading it and building its run.
+    """
+    configuration = _built(source, "facility, tether, ends", lambda: build_configuration(scenario))
+    initial_state = _built(source, "initial_state", lambda: build_initial_state(scenario, configuration))
     integrator = scenario.integrator
-    return RunSetup(
+    setup = RunSetup(
         scenario=scenario,
         configuration=configuration,
-        initial_state=build_initial_state(scenario, configuration),
-        integrator=IntegratorSettings(method=integrator.method, rtol=integrator.rtol, atol=integrator.atol),
-        controller=build_controller(scenario),
+        initial_state=initial_state,
+        integrator=_built(
+            source,
+            "integrator",
+            lambda: IntegratorSettings(method=integrator.method, rtol=integrator.rtol, atol=integrator.atol),
+        ),
+        controller=_built(source, "controller", lambda: build_controller(scenario)),
     )
+    _built(source, "initial_state", lambda: check_model_bounds(setup))
+    return setup
+
+
+def _built(source: str, section: str, build: Callable[[], _Built]) -> _Built:
+    """``build()``, with what the core raises turned into a ScenarioError naming the key (or the section)."""
+    try:
+        return build()
+    except BoundError as error:
+        raise schema.ScenarioError(f"{source}: {error.key}: {error}") from None
+    except BUILD_ERRORS as error:
+        key = _scenario_key(error.parameter) if isinstance(error, ParameterError) else section
+        raise schema.ScenarioError(f"{source}: {key}: {error}") from None
+
+
+def _scenario_key(parameter: str) -> str:
+    """The scenario key of a core parameter name (the core names ``limits.z_max``, the scenario actuators)."""
+    for core, key in (("limits.", "actuators."), ("end_body.", "ends.")):
+        if parameter.startswith(core):
+            return key + parameter.removeprefix(core)
+    return parameter
+
+
+class BoundError(ValueError):
+    """A scenario outside a bound that needs the built model; ``key`` is the scenario key to change."""
+
+    def __init__(self, key: str, message: str) -> None:
+        super().__init__(message)
+        self.key = key
+
+
+def check_model_bounds(setup: RunSetup) -> None:
+    """The bounds of :mod:`tether_ros.core.scenario` that need the model: the orbit, masses and spin-up.
+
+    The centre of mass's orbit must stay above the Earth with the tether (its perigee more than a half-length
+    above the surface), the facility must not be too light for what it carries
+    (:data:`~tether_ros.core.scenario.MAX_MASS_RATIO`), and a constant motor torque held for the whole run
+    must not spin the tether beyond :data:`~tether_ros.core.scenario.MAX_TURNS` turns in the run.
+    """
+    scenario, configuration, state = setup.scenario, setup.configuration, setup.initial_state
+    position, velocity = com_position_and_velocity(configuration, state)
+    orbit = elements_from_state(configuration.model.earth.mu, position, velocity)
+    half_length = configuration.half_length
+    if not orbit.perigee_radius - half_length > EARTH_RADIUS_M:
+        raise BoundError(
+            "initial_state",
+            f"the centre of mass's orbit has its perigee at {orbit.perigee_radius:.6g} m: the tether (half_length "
+            f"{half_length} m) would reach into the Earth (radius {EARTH_RADIUS_M} m)",
+        )
+    ratio = configuration.total_mass / scenario.facility.mass
+    if not ratio <= schema.MAX_MASS_RATIO:
+        raise BoundError(
+            "facility.mass",
+            f"{scenario.facility.mass} kg is {ratio:.4g} times lighter than the whole configuration "
+            f"({configuration.total_mass:.6g} kg), more than {schema.MAX_MASS_RATIO:g}",
+        )
+    torque = min(abs(scenario.controller.motor_torque), scenario.actuators.tau_max)
+    inertia = configuration.mass.second_moment_about_facility(state.z) + configuration.mass.spin_inertia
+    spin = abs(state.spin_rate) + torque * scenario.duration / inertia
+    if not spin <= schema.max_rate(scenario.duration):
+        raise BoundError(
+            "controller.motor_torque",
+            f"{scenario.controller.motor_torque} N m for {scenario.duration} s spins the tether (spin inertia "
+            f"{inertia:.4g} kg m^2) up to {spin:.4g} rad/s, more than {schema.MAX_TURNS:g} turns in the run "
+            f"(at most {schema.max_rate(scenario.duration):.4g} rad/s)",
+        )

@@ -105,14 +105,23 @@ class Run:
             self.request(self.setup.scenario.events)
 
     def request(self, events: Sequence[Event]) -> None:
-        """Schedule events; one that names the group of a pending group joins it."""
+        """Schedule events; one that names the group of a pending group joins it.
+
+        Linear in the events: each group is looked up by its id and rebuilt once, after all have joined
+        (a scenario may carry thousands of events).
+        """
+        position = {group.id: index for index, group in enumerate(self.pending)}
+        members: dict[int, list[Event]] = {}
         for event in events:
             key = event.group or event.id
-            index = next((i for i, group in enumerate(self.pending) if group.id == key), None)
+            index = position.get(key)
             if index is None:
+                position[key] = len(self.pending)
                 self.pending.append(group_events([event])[0])
             else:
-                (self.pending[index],) = group_events([*self.pending[index].events, event])
+                members.setdefault(index, list(self.pending[index].events)).append(event)
+        for index, group_members in members.items():
+            (self.pending[index],) = group_events(group_members)
 
     @property
     def step_count(self) -> int:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import re
+import stat
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -23,6 +24,7 @@ from pydantic import (
 )
 
 from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
+from tether_ros.core.orbits import EARTH_RADIUS_M
 
 
 class ScenarioError(ValueError):
@@ -37,10 +39,99 @@ class _KeyedError(ValueError):
         self.key = key
 
 
+# Bounds: every physical quantity is kept to what the model can integrate in a bounded time and what the
+# messages can carry, so that a scenario outside them is refused before anything starts (never an overflow,
+# a singular mass matrix or a run that does not end). The shipped scenarios sit far inside every one.
+
+STAMP_MAX_S = 2**31 - 1
+"""s; builtin_interfaces/Time counts seconds in an int32: no time of a run (duration, event) may exceed it."""
+STAMP_RESOLUTION_S = 1e-9
+"""s; stamps and the run's clock count whole nanoseconds."""
+MIN_CONTROL_STEP_S = 1e-6
+"""s; a thousand stamp ticks, so that rounding the step to whole nanoseconds changes it by under 0.1 %."""
+MAX_CONTROL_STEPS = 1_000_000
+"""Control steps in a run: each writes about a kilobyte of messages, so a run stays under about a GB of bag
+and a quarter of an hour headless (the shipped runs have at most 9,000)."""
+MAX_TURNS = 1e5
+"""Turns of any rotation over a run (rate times duration over 2 pi): the integrator spends about 90 right-hand
+side evaluations on a turn (DOP853 at rtol 1e-10), so rotation costs a run two minutes at most. The shipped
+runs turn at most 1,100 times; S7 held for 30 days would turn 95,000 times."""
+MAX_LOOP_GAIN_PER_STEP = 2.0
+"""A feedback loop sampled once per control step is unstable once its gain (1/s) times the step exceeds 2."""
+MAX_ORBIT_RADIUS_M = 1e9
+"""m; beyond the Earth's sphere of influence (9.2e8 m) a point-mass Earth alone no longer describes an orbit."""
+MU_RANGE_FACTOR = 10.0
+"""earth.mu within this factor of the papers' value: the radius bounds are the Earth's, not another body's."""
+MAX_MASS_KG = 1e9
+"""kg, any body (a million tonnes, over a thousand times the ISS); with the smallest body mass below, mass
+ratios stay under 1e12, so the mass matrix keeps four significant digits and never turns singular."""
+MIN_MASS_KG = 1e-3
+"""kg, the lightest body that may carry a mass of its own (facility, counter-mass, captured payload)."""
+MAX_MASS_RATIO = 1e6
+"""The whole configuration's mass over the facility's: a facility lighter than a millionth of what it rides
+on makes the axial motion so stiff that the integrator crawls (or the mass matrix turns singular)."""
+MAX_LENGTH_M = 1e7
+"""m, lengths and body radii: a tether longer than this would reach into the Earth from any orbit."""
+MIN_LENGTH_M = 1e-3
+"""m, the shortest tether or outrigger arm; shorter ones turn the mass moments to rounding."""
+MAX_SPEED_MPS = 1e5
+"""m/s, any speed (tip speeds, capture velocities): nine times the escape speed at the Earth's surface."""
+MAX_ANGLE_RAD = 1e6
+"""rad, any angle: its rounding (2e-10 rad at 1e6 rad) stays below what the integrator resolves."""
+MAX_DENSITY_KGPM3 = 1e5
+"""kg/m^3, over four times the densest element (osmium, 22,590 kg/m^3)."""
+MAX_AREA_M2 = 1.0
+"""m^2, a tether's cross-section (the papers' tethers have 63 mm^2)."""
+MAX_STRENGTH_PA = 1e12
+"""Pa, ten times the strength of graphene; a stronger material makes the taper's tip vanish to rounding."""
+MAX_TAPER_EXPONENT = 700.0
+"""rho V_d^2 / (2 sigma) of the taper: exp() of more overflows a float (at 709.8)."""
+MAX_DAMPING_RATIO = 100.0
+"""The axial reset's damping ratio: far above critical (1) it only slows the reset down."""
+MIN_TOLERANCE = 100 * 2.220446049250313e-16
+"""rtol below 100 machine epsilons is raised to it by scipy's solve_ivp anyway."""
+MAX_ATOL = 1.0
+"""The integrator's absolute tolerance, in SI units of every state component (m, rad, m/s)."""
+MIN_TIME_RATE = 1e-3
+"""time.rate (simulated s per wall s) of a paced run: slower, a run of one minute takes 17 hours."""
+MAX_TIME_RATE = 1e9
+"""time.rate: any faster is as fast as the run goes."""
+MIN_SPLIT_SIZE_BYTES = 1024
+"""record.split_size: rosbag2_storage_mcap's smallest split (tether_ros.bags.writer.MIN_SPLIT_SIZE_BYTES)."""
+MIN_SPLIT_DURATION_S = 1.0
+"""record.split_duration: rosbag2 splits by whole seconds (max_bagfile_duration)."""
+MAX_EVENTS = 1000
+"""Events of a scenario: the run scans the pending ones at every event it applies (the shipped ones have 2)."""
+MAX_NAME_CHARS = 100
+"""Characters of a scenario's name: it names log directories and bag files (255 bytes each at most)."""
+MAX_SCENARIO_BYTES = 1024 * 1024
+"""Bytes of a scenario file (the shipped ones have under 3 KB; a thousand events take about 200 KB)."""
+MAX_NESTING_DEPTH = 32
+"""Nesting of a scenario's YAML: the schema's deepest value (events.N.velocity.vector.N) is 6 levels down."""
+
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
-Vector2 = Annotated[list[Finite], Field(min_length=2, max_length=2, description="x, y in frame 'eci'")]
+Mass = Annotated[float, Field(ge=MIN_MASS_KG, le=MAX_MASS_KG, allow_inf_nan=False)]
+"""kg, a body that must have a mass."""
+MassOrNone = Annotated[float, Field(ge=0.0, le=MAX_MASS_KG, allow_inf_nan=False)]
+"""kg, a body that may be absent (0)."""
+Length = Annotated[float, Field(ge=MIN_LENGTH_M, le=MAX_LENGTH_M, allow_inf_nan=False)]
+Radius = Annotated[float, Field(ge=0.0, le=MAX_LENGTH_M, allow_inf_nan=False)]
+"""m, a body's radius (0: a point mass) or another length that may be zero."""
+Offset = Annotated[float, Field(ge=-MAX_LENGTH_M, le=MAX_LENGTH_M, allow_inf_nan=False)]
+OrbitRadius = Annotated[float, Field(gt=EARTH_RADIUS_M, le=MAX_ORBIT_RADIUS_M, allow_inf_nan=False)]
+"""m, from the Earth's centre: above its surface (orbits.EARTH_RADIUS_M), inside its sphere of influence."""
+Speed = Annotated[float, Field(ge=-MAX_SPEED_MPS, le=MAX_SPEED_MPS, allow_inf_nan=False)]
+PositiveSpeed = Annotated[float, Field(gt=0.0, le=MAX_SPEED_MPS, allow_inf_nan=False)]
+Angle = Annotated[float, Field(ge=-MAX_ANGLE_RAD, le=MAX_ANGLE_RAD, allow_inf_nan=False)]
+Rate = Finite
+"""rad/s; bounded by :data:`MAX_TURNS` over the duration (Scenario._check_rates)."""
+Gain = Positive
+"""1/s, a loop's bandwidth; bounded by :data:`MAX_LOOP_GAIN_PER_STEP` over the control step."""
+Instant = Annotated[float, Field(ge=0.0, le=STAMP_MAX_S, allow_inf_nan=False)]
+"""s of simulation time, from 0 to what a stamp carries."""
+Vector2 = Annotated[list[Speed], Field(min_length=2, max_length=2, description="x, y in frame 'eci'")]
 Limit = Annotated[float, Field(allow_inf_nan=True)]
 """An actuator limit: positive, ``.inf`` (unlimited) allowed; checked by the validator below."""
 
@@ -50,41 +141,55 @@ class _Section(BaseModel):
 
 
 class Earth(_Section):
-    mu: Positive = MU_EARTH_PAPERS_M3PS2
+    mu: Annotated[
+        float,
+        Field(
+            ge=MU_EARTH_PAPERS_M3PS2 / MU_RANGE_FACTOR, le=MU_EARTH_PAPERS_M3PS2 * MU_RANGE_FACTOR, allow_inf_nan=False
+        ),
+    ] = MU_EARTH_PAPERS_M3PS2
 
 
 class Facility(_Section):
-    mass: Positive
-    radius: NonNegative = 0.5
+    mass: Mass
+    radius: Radius = 0.5
 
 
 class Taper(_Section):
     """Constant-stress taper of Sun et al.: each sub-span sized for its end body at a design tip speed."""
 
-    strength: Positive
-    design_tip_speed: Positive
+    strength: Annotated[float, Field(gt=0.0, le=MAX_STRENGTH_PA, allow_inf_nan=False)]
+    design_tip_speed: PositiveSpeed
     """m/s; Sun et al. take 1.08 times the capture speed of the tip relative to the facility."""
-    design_tip_mass: Positive
+    design_tip_mass: Mass
     """kg, the end body (payload plus capture equipment) each sub-span is sized to carry."""
 
 
 class Tether(_Section):
-    half_length: Positive
-    material_density: Positive
-    cross_section_area: Positive | None = None
+    half_length: Length
+    material_density: Annotated[float, Field(gt=0.0, le=MAX_DENSITY_KGPM3, allow_inf_nan=False)]
+    cross_section_area: Annotated[float, Field(gt=0.0, le=MAX_AREA_M2, allow_inf_nan=False)] | None = None
     taper: Taper | None = None
 
     @model_validator(mode="after")
     def _one_mass_law(self) -> Tether:
         if (self.cross_section_area is None) == (self.taper is None):
             raise ValueError("give exactly one of cross_section_area (uniform) and taper")
+        taper = self.taper
+        if taper is not None:
+            exponent = self.material_density * taper.design_tip_speed**2 / (2.0 * taper.strength)
+            if not exponent <= MAX_TAPER_EXPONENT:
+                raise _KeyedError(
+                    "taper.design_tip_speed",
+                    f"{taper.design_tip_speed} m/s makes the taper exponent rho V_d^2 / (2 sigma) {exponent:.4g}, "
+                    f"above {MAX_TAPER_EXPONENT:g}: the tether's density would overflow",
+                )
         return self
 
 
 class EndBody(_Section):
-    equipment_mass: NonNegative = 0.0
-    payload_mass: NonNegative = 0.0
-    radius: NonNegative = 0.5
+    equipment_mass: MassOrNone = 0.0
+    payload_mass: MassOrNone = 0.0
+    radius: Radius = 0.5
 
 
 class Ends(_Section):
@@ -93,9 +198,10 @@ class Ends(_Section):
 
 
 class Outrigger(_Section):
-    counter_mass: Positive
-    half_length: Positive
-    line_density: NonNegative = 0.0
+    counter_mass: Mass
+    half_length: Length
+    line_density: Annotated[float, Field(ge=0.0, le=MAX_DENSITY_KGPM3 * MAX_AREA_M2, allow_inf_nan=False)] = 0.0
+    """kg/m, bounded as a tether's (density times cross-section)."""
 
 
 MotorReaction = Literal["inertial", "lvlh", "outrigger"]
@@ -106,7 +212,7 @@ class Actuators(_Section):
     tau_max: Limit = math.inf
     power_max: Positive | None = None
     force_max: Limit = math.inf
-    z_max: Positive | None = None
+    z_max: Length | None = None
 
     @field_validator("tau_max", "force_max")
     @classmethod
@@ -119,29 +225,30 @@ class Actuators(_Section):
 class Coordinates(_Section):
     """The papers' form: the facility's polar state and the tether's angle, with z along the tether."""
 
-    r: Positive
-    theta: Finite = 0.0
-    r_dot: Finite = 0.0
-    theta_dot: Finite
-    psi: Finite = 0.0
-    psi_dot: Finite = 0.0
-    z: Finite = 0.0
-    z_dot: Finite = 0.0
-    beta: Finite = 0.0
-    beta_dot: Finite = 0.0
+    r: OrbitRadius
+    theta: Angle = 0.0
+    r_dot: Speed = 0.0
+    theta_dot: Rate
+    psi: Angle = 0.0
+    psi_dot: Rate = 0.0
+    z: Offset = 0.0
+    """m; within the tether (and its end stops): checked by Scenario._cross_checks."""
+    z_dot: Speed = 0.0
+    beta: Angle = 0.0
+    beta_dot: Rate = 0.0
 
 
 class ComOrbit(_Section):
     """The centre of mass's osculating orbit, with the tether's spin state."""
 
-    perigee_radius: Positive
-    apogee_radius: Positive | None = None
+    perigee_radius: OrbitRadius
+    apogee_radius: OrbitRadius | None = None
     eccentricity: Annotated[float, Field(ge=0.0, lt=1.0)] | None = None
-    argument_of_perigee: Finite = 0.0
-    true_anomaly: Finite = 0.0
-    psi: Finite = 0.0
-    spin_rate: Finite | None = None
-    psi_dot: Finite | None = None
+    argument_of_perigee: Angle = 0.0
+    true_anomaly: Angle = 0.0
+    psi: Angle = 0.0
+    spin_rate: Rate | None = None
+    psi_dot: Rate | None = None
 
     @model_validator(mode="after")
     def _consistent(self) -> ComOrbit:
@@ -149,6 +256,14 @@ class ComOrbit(_Section):
             raise ValueError("give exactly one of apogee_radius and eccentricity")
         if self.apogee_radius is not None and self.apogee_radius < self.perigee_radius:
             raise ValueError("apogee_radius must not be below perigee_radius")
+        if self.eccentricity is not None:
+            apogee = self.perigee_radius * (1.0 + self.eccentricity) / (1.0 - self.eccentricity)
+            if not apogee <= MAX_ORBIT_RADIUS_M:
+                raise _KeyedError(
+                    "eccentricity",
+                    f"puts the apogee at {apogee:.4g} m, beyond {MAX_ORBIT_RADIUS_M:g} m "
+                    "(the Earth's sphere of influence)",
+                )
         if self.spin_rate is not None and self.psi_dot is not None:
             raise ValueError("give at most one of spin_rate (inertial) and psi_dot")
         return self
@@ -169,9 +284,9 @@ ControllerMode = Literal["constant", "spin_rate", "axial_reset"]
 
 
 class SpinRateGains(_Section):
-    target_spin_rate: Finite | None = None
-    target_tip_speed: Positive | None = None
-    bandwidth: Positive = 0.01
+    target_spin_rate: Rate | None = None
+    target_tip_speed: PositiveSpeed | None = None
+    bandwidth: Gain = 0.01
     """Closed-loop bandwidth of the spin loop, rad/s."""
 
     @model_validator(mode="after")
@@ -182,10 +297,10 @@ class SpinRateGains(_Section):
 
 
 class AxialResetGains(_Section):
-    natural_frequency: Positive = 0.05
+    natural_frequency: Gain = 0.05
     """Closed-loop natural frequency of the facility's position about the centre of mass, rad/s."""
-    damping_ratio: Positive = 1.0
-    tolerance: Positive = 1.0
+    damping_ratio: Annotated[float, Field(gt=0.0, le=MAX_DAMPING_RATIO, allow_inf_nan=False)] = 1.0
+    tolerance: Annotated[float, Field(gt=0.0, le=MAX_LENGTH_M, allow_inf_nan=False)] = 1.0
     """COM offset, m, below which the facility counts as reset (for the reset time)."""
 
 
@@ -210,9 +325,10 @@ class Controller(_Section):
 class Velocity(_Section):
     mode: Literal["inertial", "relative", "ideal", "arrival_orbit"]
     vector: Vector2 | None = None
-    dv: Finite = 0.0
-    alpha: Finite = 0.0
-    apogee: Positive | None = None
+    dv: Speed = 0.0
+    alpha: Annotated[float, Field(gt=-0.5 * math.pi, lt=0.5 * math.pi, allow_inf_nan=False)] = 0.0
+    """rad, Sun et al.'s direction error: within a quarter turn of the ideal direction."""
+    apogee: OrbitRadius | None = None
 
     @model_validator(mode="after")
     def _fields_for_mode(self) -> Velocity:
@@ -228,13 +344,21 @@ class Event(_Section):
     kind: Literal["capture", "loss", "release"]
     end: Literal[1, 2]
     trigger: Literal["time", "perigee", "end1_up", "end1_down"] = "time"
-    time: NonNegative = 0.0
+    time: Instant = 0.0
     group: str = ""
-    mass: Positive | None = None
+    mass: Mass | None = None
     fraction: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
     add_mass: bool = False
     velocity: Velocity | None = None
     separation_velocity: Vector2 = Field(default_factory=lambda: [0.0, 0.0])
+
+    @field_validator("end", mode="before")
+    @classmethod
+    def _end_not_a_boolean(cls, value: object) -> object:
+        # YAML's true is Python's True, which equals 1: pydantic's Literal[1, 2] would take it for end 1.
+        if isinstance(value, bool):
+            raise ValueError(f"must be 1 or 2, not {str(value).lower()}")
+        return value
 
     @model_validator(mode="after")
     def _fields_for_kind(self) -> Event:
@@ -250,21 +374,22 @@ class Event(_Section):
 
 class Integrator(_Section):
     method: Literal["DOP853", "RK45", "Radau", "LSODA"] = "DOP853"
-    rtol: Annotated[float, Field(gt=0.0, lt=1.0)] = 1e-10
-    atol: Annotated[float, Field(gt=0.0)] = 1e-12
+    rtol: Annotated[float, Field(ge=MIN_TOLERANCE, lt=1.0, allow_inf_nan=False)] = 1e-10
+    atol: Annotated[float, Field(gt=0.0, le=MAX_ATOL, allow_inf_nan=False)] = 1e-12
 
 
 class Time(_Section):
     mode: Literal["lockstep", "paced"] = "lockstep"
-    rate: Positive = 1.0
+    rate: Annotated[float, Field(ge=MIN_TIME_RATE, le=MAX_TIME_RATE, allow_inf_nan=False)] = 1.0
     """Paced mode: simulated seconds per wall second."""
 
 
 class Record(_Section):
     topics: list[str] | Literal["all"] = "all"
     compression: Literal["none", "zstd"] = "none"
-    split_size: Positive | None = None
-    split_duration: Positive | None = None
+    split_size: Annotated[int, Field(ge=MIN_SPLIT_SIZE_BYTES)] | None = None
+    """Bytes, a whole number."""
+    split_duration: Annotated[float, Field(ge=MIN_SPLIT_DURATION_S, le=STAMP_MAX_S, allow_inf_nan=False)] | None = None
 
 
 class Publish(_Section):
@@ -276,10 +401,10 @@ class Publish(_Section):
 
 
 class Scenario(_Section):
-    name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")]
+    name: Annotated[str, Field(min_length=1, max_length=MAX_NAME_CHARS, pattern=r"^[A-Za-z0-9_.-]+$")]
     description: str = ""
-    duration: Positive
-    control_step: Positive
+    duration: Annotated[float, Field(gt=0.0, le=STAMP_MAX_S, allow_inf_nan=False)]
+    control_step: Annotated[float, Field(ge=MIN_CONTROL_STEP_S, allow_inf_nan=False)]
     earth: Earth = Earth()
     facility: Facility
     tether: Tether
@@ -290,7 +415,7 @@ class Scenario(_Section):
     actuators: Actuators = Actuators()
     initial_state: InitialState
     controller: Controller = Controller()
-    events: list[Event] = Field(default_factory=list)
+    events: Annotated[list[Event], Field(max_length=MAX_EVENTS)] = Field(default_factory=list)
     integrator: Integrator = Integrator()
     time: Time = Time()
     record: Record = Record()
@@ -300,6 +425,15 @@ class Scenario(_Section):
     def _cross_checks(self) -> Scenario:
         if self.control_step > self.duration:
             raise _KeyedError("control_step", f"must not exceed duration ({self.duration} s)")
+        steps = self.duration / self.control_step
+        if steps > MAX_CONTROL_STEPS:
+            raise _KeyedError(
+                "control_step",
+                f"{self.control_step} s makes {steps:.4g} steps of duration {self.duration} s, more than "
+                f"{MAX_CONTROL_STEPS:,}",
+            )
+        self._check_rates()
+        self._check_initial_position()
         z_max = self.actuators.z_max
         if z_max is not None and z_max >= self.tether.half_length:
             raise _KeyedError(
@@ -329,9 +463,113 @@ class Scenario(_Section):
                     )
         return self
 
+    def _check_rates(self) -> None:
+        """Rates within :data:`MAX_TURNS` over the run, loop gains within the stability of a sampled loop."""
+        step = self.control_step
+        rates: list[tuple[str, float | None]] = []
+        coordinates, orbit = self.initial_state.coordinates, self.initial_state.com_orbit
+        if coordinates is not None:
+            rates += [
+                ("initial_state.coordinates.theta_dot", coordinates.theta_dot),
+                ("initial_state.coordinates.psi_dot", coordinates.psi_dot),
+                ("initial_state.coordinates.psi_dot", coordinates.theta_dot + coordinates.psi_dot),
+                ("initial_state.coordinates.beta_dot", coordinates.beta_dot),
+            ]
+        if orbit is not None:
+            rates += [("initial_state.com_orbit.spin_rate", orbit.spin_rate)]
+            rates += [("initial_state.com_orbit.psi_dot", orbit.psi_dot)]
+        spin = self.controller.spin_rate
+        if spin is not None:
+            rates += [("controller.spin_rate.target_spin_rate", spin.target_spin_rate)]
+            if spin.target_tip_speed is not None:
+                shortest_tip_radius = self.tether.half_length - (self.actuators.z_max or 0.0)
+                rates += [("controller.spin_rate.target_tip_speed", spin.target_tip_speed / shortest_tip_radius)]
+        for key, rate in rates:
+            if rate is not None and not abs(rate) <= max_rate(self.duration):
+                raise _KeyedError(
+                    key,
+                    f"{rate:.4g} rad/s turns more than {MAX_TURNS:g} times in {self.duration} s "
+                    f"(at most {max_rate(self.duration):.4g} rad/s)",
+                )
+        reset = self.controller.axial_reset
+        gains = [("controller.axial_reset.natural_frequency", reset.natural_frequency)]
+        gains += [("controller.axial_reset.damping_ratio", 2.0 * reset.damping_ratio * reset.natural_frequency)]
+        if spin is not None:
+            gains += [("controller.spin_rate.bandwidth", 2.0 * spin.bandwidth)]
+        for key, gain in gains:
+            if not gain * step <= MAX_LOOP_GAIN_PER_STEP:
+                raise _KeyedError(
+                    key,
+                    f"makes a loop gain of {gain:.4g} 1/s, above {MAX_LOOP_GAIN_PER_STEP:g} per control step of "
+                    f"{step} s: the loop, sampled once a step, would be unstable",
+                )
+
+    def _check_initial_position(self) -> None:
+        """The facility on the tether and within its end stops; the whole tether above the Earth's surface."""
+        half_length = self.tether.half_length
+        coordinates, orbit = self.initial_state.coordinates, self.initial_state.com_orbit
+        if coordinates is not None:
+            z_max = self.actuators.z_max
+            if not abs(coordinates.z) < half_length:
+                raise _KeyedError(
+                    "initial_state.coordinates.z", f"{coordinates.z} m is off the tether (half_length {half_length} m)"
+                )
+            if z_max is not None and not abs(coordinates.z) <= z_max:
+                raise _KeyedError("initial_state.coordinates.z", f"{coordinates.z} m is beyond actuators.z_max")
+            key, lowest = "initial_state.coordinates.r", coordinates.r
+        else:
+            assert orbit is not None  # InitialState requires one of the two forms
+            key, lowest = "initial_state.com_orbit.perigee_radius", orbit.perigee_radius
+        if not lowest - half_length > EARTH_RADIUS_M:
+            raise _KeyedError(
+                key,
+                f"{lowest} m puts the tether (half_length {half_length} m) into the Earth (radius {EARTH_RADIUS_M} m)",
+            )
+
+
+def max_rate(duration: float) -> float:
+    """rad/s, the fastest rotation a run of ``duration`` seconds may have (:data:`MAX_TURNS`)."""
+    return 2.0 * math.pi * MAX_TURNS / duration
+
 
 class _SafeLoaderWithFloats(yaml.SafeLoader):
-    """PyYAML follows YAML 1.1, which reads ``1e-10`` as a string; scenario authors mean a number."""
+    """PyYAML follows YAML 1.1, which reads ``1e-10`` as a string; scenario authors mean a number.
+
+    It also refuses what PyYAML lets through: a key given twice in one mapping (PyYAML keeps the last) and
+    nesting deeper than :data:`MAX_NESTING_DEPTH` (PyYAML recurses once per level, to a RecursionError).
+    """
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._depth = 0
+
+    def compose_node(self, parent: yaml.Node | None, index: int) -> yaml.Node | None:
+        self._depth += 1
+        try:
+            if self._depth > MAX_NESTING_DEPTH:
+                mark = self.peek_event().start_mark  # type: ignore[no-untyped-call]
+                raise yaml.YAMLError(
+                    f"nested more than {MAX_NESTING_DEPTH} levels deep at line {mark.line + 1}, "
+                    f"column {mark.column + 1}"
+                )
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        first_line: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue  # merged keys may be overridden: that is what a merge is for
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                line = first_line.setdefault(key, key_node.start_mark.line + 1)
+            except TypeError:
+                continue  # an unhashable key: PyYAML's own construct_mapping refuses it below
+            if line != key_node.start_mark.line + 1:
+                raise yaml.YAMLError(f"duplicate key {key!r} on lines {line} and {key_node.start_mark.line + 1}")
+        mapping: dict[Any, Any] = super().construct_mapping(node, deep=deep)
+        return mapping
 
 
 _SafeLoaderWithFloats.add_implicit_resolver(
@@ -387,14 +625,44 @@ def load_scenario_text(text: str, source: str = "<scenario>") -> Scenario:
     return parse_scenario(read_yaml(text, source), source)
 
 
-def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario file."""
+def read_scenario_text(path: str | Path) -> str:
+    """The text of a scenario file: a regular file of at most :data:`MAX_SCENARIO_BYTES`, in UTF-8.
+
+    Checked before reading, so that a FIFO, a device (``/dev/zero``) or a directory is refused, not read
+    without end or blocked on.
+    """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        status = path.stat()
+        if not stat.S_ISREG(status.st_mode):
+            raise ScenarioError(f"{path}: cannot read scenario: not a regular file ({_file_kind(status.st_mode)})")
+        if status.st_size > MAX_SCENARIO_BYTES:
+            raise ScenarioError(
+                f"{path}: cannot read scenario: {status.st_size:,} bytes, more than {MAX_SCENARIO_BYTES:,}"
+            )
+        with path.open("rb") as stream:
+            data = stream.read(MAX_SCENARIO_BYTES + 1)
     except OSError as error:
-        raise ScenarioError(f"{path}: cannot read scenario: {error.strerror}") from None
-    return load_scenario_text(text, str(path))
+        raise ScenarioError(f"{path}: cannot read scenario: {error.strerror or error}") from None
+    if len(data) > MAX_SCENARIO_BYTES:  # it grew after stat()
+        raise ScenarioError(f"{path}: cannot read scenario: more than {MAX_SCENARIO_BYTES:,} bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise ScenarioError(
+            f"{path}: not UTF-8: byte 0x{data[error.start]:02x} at offset {error.start} ({error.reason})"
+        ) from None
+
+
+def _file_kind(mode: int) -> str:
+    kinds = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
+             (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))  # fmt: skip
+    return next((name for test, name in kinds if test(mode)), "not a file")
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file."""
+    return load_scenario_text(read_scenario_text(path), str(path))
 
 
 def scenario_to_yaml(scenario: Scenario) -> str:
