@@ -36,12 +36,16 @@ EXIT_INTERRUPTED = 130
 
 
 def _load(path: Path) -> Scenario:
+    """The scenario, validated completely (schema and the model's bounds) before any process starts."""
+    from tether_ros.core.build import build_run
     from tether_ros.core.scenario import ScenarioError, load_scenario
 
     try:
-        return load_scenario(path)
+        scenario = load_scenario(path)
+        build_run(scenario, str(path))
     except ScenarioError as error:
         raise UsageError(f"invalid scenario:\n{error}") from None
+    return scenario
 
 
 def _report(summary: RunSummary) -> int:
