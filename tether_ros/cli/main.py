@@ -15,14 +15,14 @@ import sys
 from collections.abc import Sequence
 from types import ModuleType
 
-from tether_ros.cli import bag, play, sim, version
+from tether_ros.cli import bag, play, sim, sweep, version
 from tether_ros.cli.errors import UsageError
 
 PROGRAM_NAME = "tether"
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 
-VERB_MODULES: tuple[ModuleType, ...] = (bag, play, sim, version)
+VERB_MODULES: tuple[ModuleType, ...] = (bag, play, sim, sweep, version)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,247 @@
+"""A whole sweep: prepare its directory, submit the cases not yet done to Dask, tabulate, summarise, plot.
+
+The directory of a sweep::
+
+    sweep.json        what the directory holds (the sweep's fingerprint: its file, base scenario, overrides)
+    sweep.yaml        the sweep file as given; base.yaml the base scenario as validated, overrides applied
+    cases/ID.json     one row per finished case, each written whole (tether_ros.sweep.task)
+    bags/ID/          each case's bag, with --keep-bags
+    results.parquet   the table; summary.md; plots/*.png
+
+An existing directory is refused unless --resume is given, and then only if it holds the same sweep
+(its fingerprint leaves ``samples`` out, so a Monte Carlo can be resumed with more samples: the first
+ones are the same draws). Table, summary and plots are regenerated from every row at the end.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import time
+import uuid
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from tether_ros.core.scenario import scenario_to_yaml
+from tether_ros.sweep import paths
+from tether_ros.sweep.cases import Case, Shape, expand, sweep_shape
+from tether_ros.sweep.errors import SweepOutputError
+from tether_ros.sweep.progress import SweepProgress
+from tether_ros.sweep.spec import LoadedSweep
+from tether_ros.sweep.task import (
+    BAGS_DIRECTORY,
+    CASES_DIRECTORY,
+    ERROR_STATUS,
+    RESULT_SUFFIX,
+    SCRATCH_DIRECTORY,
+    CaseJob,
+    result_path,
+    run_case,
+    write_atomically,
+)
+
+if TYPE_CHECKING:
+    from distributed import Client
+
+MANIFEST_NAME = "sweep.json"
+SPEC_COPY_NAME = "sweep.yaml"
+BASE_COPY_NAME = "base.yaml"
+RETRIES = 2
+"""Resubmissions of a task whose worker died under it (Dask reschedules those; ``retries`` covers a task
+that raised outside the case, e.g. a worker that could not unpickle it). The case itself never raises."""
+
+Task = Callable[[CaseJob], dict[str, Any]]
+
+
+@dataclass(frozen=True)
+class SweepOutcome:
+    directory: Path
+    shape: Shape
+    total: int
+    skipped: int
+    """Cases already done (--resume)."""
+    ran: int
+    failed: int
+    """Cases with status error, in the whole table."""
+    table: Path
+    summary: Path
+    plots: tuple[Path, ...]
+    wall_s: float
+
+
+def fingerprint(sweep: LoadedSweep) -> str:
+    """A hash of what the cases' results depend on: the sweep without its samples, and the base scenario."""
+    spec = sweep.spec.model_dump(mode="json", exclude={"samples", "description", "fractions", "sections"})
+    text = json.dumps({"spec": spec, "base": scenario_to_yaml(sweep.base)}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def prepare_directory(sweep: LoadedSweep, directory: Path, resume: bool) -> None:
+    """Create the sweep's directory, or check that ``--resume`` continues the same sweep in it."""
+    manifest = directory / MANIFEST_NAME
+    identity = fingerprint(sweep)
+    if directory.exists() and not directory.is_dir():
+        raise SweepOutputError(f"--output {directory}: exists and is not a directory")
+    if resume:
+        if not manifest.exists():
+            raise SweepOutputError(f"--resume: {directory} holds no sweep ({MANIFEST_NAME} is missing)")
+        held = json.loads(manifest.read_text(encoding="utf-8")).get("fingerprint")
+        if held != identity:
+            raise SweepOutputError(
+                f"--resume: {directory} holds another sweep (its file, base scenario or overrides "
+                "differ); use a new --output"
+            )
+    elif directory.exists() and any(directory.iterdir()):
+        raise SweepOutputError(f"--output {directory}: exists and is not empty (--resume continues a sweep there)")
+    (directory / CASES_DIRECTORY).mkdir(parents=True, exist_ok=True)
+    if not resume:
+        shutil.copyfile(sweep.source, directory / SPEC_COPY_NAME)
+        write_atomically(directory / BASE_COPY_NAME, scenario_to_yaml(sweep.base))
+        record = {
+            "fingerprint": identity,
+            "name": sweep.spec.name,
+            "sweep": str(sweep.source),
+            "base": str(sweep.base_path),
+        }
+        write_atomically(manifest, json.dumps(record, indent=2) + "\n")
+
+
+def _remove_leftovers(directory: Path) -> None:
+    """Temporary rows and half-written bags of an interrupted sweep (never read; removed before going on)."""
+    for leftover in (directory / CASES_DIRECTORY).glob(".*"):
+        leftover.unlink(missing_ok=True)
+    for leftover in (directory / BAGS_DIRECTORY).glob(".*"):
+        shutil.rmtree(leftover, ignore_errors=True)
+    shutil.rmtree(directory / SCRATCH_DIRECTORY, ignore_errors=True)
+
+
+def done_case_ids(directory: Path) -> set[str]:
+    return {path.name.removesuffix(RESULT_SUFFIX) for path in (directory / CASES_DIRECTORY).glob(f"*{RESULT_SUFFIX}")}
+
+
+def jobs(sweep: LoadedSweep, cases: list[Case], directory: Path, keep_bags: bool) -> Iterator[CaseJob]:
+    base = sweep.base_document
+    for case in cases:
+        document = paths.substitute(base, case.assignments(sweep.spec))
+        document["name"] = f"{sweep.spec.name}.{case.case_id}"
+        values = {**case.values, **({"sample": case.sample} if case.sample is not None else {})}
+        yield CaseJob(
+            index=case.index,
+            case_id=case.case_id,
+            values=values,
+            document=document,
+            metrics=tuple(sweep.spec.metrics),
+            directory=directory.resolve(),
+            keep_bags=keep_bags,
+        )
+
+
+def _lost_row(job: CaseJob, error: BaseException) -> dict[str, Any]:
+    """The row of a task Dask gave up on (its workers kept dying): written by the client instead."""
+    row = {
+        "case_index": job.index,
+        "case_id": job.case_id,
+        **job.values,
+        "status": ERROR_STATUS,
+        "error": f"{type(error).__name__}: {error}",
+        "wall_s": float("nan"),
+    }
+    write_atomically(result_path(job.directory, job.case_id), json.dumps(row))
+    return row
+
+
+def submit_and_wait(client: Client, pending: list[CaseJob], progress: SweepProgress | None, task: Task) -> int:
+    """Run ``pending`` on ``client``; returns how many failed. Ctrl-C cancels what has not finished."""
+    from distributed import as_completed
+
+    token = uuid.uuid4().hex[:8]  # keys unique on a shared scheduler, even for the same sweep twice
+    futures = {
+        client.submit(task, job, key=f"tether-sweep-{job.case_id}-{token}", pure=False, retries=RETRIES): job
+        for job in pending
+    }
+    failed = 0
+    try:
+        for future in as_completed(futures):  # type: ignore[no-untyped-call]
+            try:
+                row = future.result()
+            except Exception as error:  # the task itself never raises: this is Dask giving up on it
+                row = _lost_row(futures[future], error)
+            failed += row["status"] == ERROR_STATUS
+            if progress is not None:
+                progress.update(row["status"] == ERROR_STATUS)
+            future.release()
+    except BaseException:
+        client.cancel(list(futures))  # type: ignore[no-untyped-call]
+        raise
+    return failed
+
+
+@contextmanager
+def _client(client: Client | None, scheduler: str | None, workers: int | None) -> Iterator[Client]:
+    if client is not None:
+        yield client
+        return
+    from tether_ros.sweep.cluster import dask_client
+
+    with dask_client(scheduler, workers) as made:
+        yield made
+
+
+def run_sweep(
+    sweep: LoadedSweep,
+    directory: Path | str,
+    *,
+    client: Client | None = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    resume: bool = False,
+    keep_bags: bool = False,
+    samples: int | None = None,
+    progress: bool = True,
+    plots: bool = True,
+    task: Task = run_case,
+) -> SweepOutcome:
+    """Run every case of ``sweep`` not yet in ``directory`` and write the table, summary and plots.
+
+    ``client`` (a distributed Client) is used as it is; otherwise one is made for ``scheduler`` or for a
+    LocalCluster of ``workers``. ``task`` is the function run per case (tests replace it).
+    """
+    from tether_ros.sweep.plots import write_plots
+    from tether_ros.sweep.results import SUMMARY_NAME, TABLE_NAME, collect_rows, summary_markdown, to_table, write_table
+
+    started = time.monotonic()
+    directory = Path(directory)
+    cases = expand(sweep, samples)
+    prepare_directory(sweep, directory, resume)
+    _remove_leftovers(directory)
+    done = done_case_ids(directory)
+    pending = [job for job in jobs(sweep, cases, directory, keep_bags) if job.case_id not in done]
+    skipped = len(cases) - len(pending)
+    line = SweepProgress(len(cases), skipped) if progress else None
+    if pending:
+        with _client(client, scheduler, workers) as active:
+            submit_and_wait(active, pending, line, task)
+    if line is not None:
+        line.finish()
+    shutil.rmtree(directory / SCRATCH_DIRECTORY, ignore_errors=True)
+    table = to_table(collect_rows(directory, cases), sweep)
+    shape = sweep_shape(sweep.spec)
+    write_table(table, directory / TABLE_NAME)
+    write_atomically(directory / SUMMARY_NAME, summary_markdown(table, sweep, shape, len(cases)))
+    figures = tuple(write_plots(table, sweep, shape, directory)) if plots else ()
+    return SweepOutcome(
+        directory=directory,
+        shape=shape,
+        total=len(cases),
+        skipped=skipped,
+        ran=len(pending),
+        failed=int((table["status"] == ERROR_STATUS).sum()) if len(table) else 0,
+        table=directory / TABLE_NAME,
+        summary=directory / SUMMARY_NAME,
+        plots=figures,
+        wall_s=time.monotonic() - started,
+    )

@@ -1,0 +1,68 @@
+"""The Dask client a sweep submits to: a LocalCluster of single-threaded workers, or an existing scheduler.
+
+A headless run is one Python thread of numpy and scipy: a worker per core with one thread each keeps
+every core busy without two runs fighting for one interpreter lock, and BLAS must not start threads of
+its own on top (its small matrices gain nothing from them, and they oversubscribe the cores). The
+variables are set in each worker's environment before it starts (a Nanny's ``env``), which is the only
+time BLAS reads them. Workers of an existing cluster are started by their owner: the README says how.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import TYPE_CHECKING, Any
+
+from tether_ros.sweep.errors import SweepError
+
+if TYPE_CHECKING:
+    from distributed import Client
+
+BLAS_THREAD_VARIABLES = (
+    "OMP_NUM_THREADS",
+    "OPENBLAS_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "BLIS_NUM_THREADS",
+    "VECLIB_MAXIMUM_THREADS",
+    "NUMEXPR_NUM_THREADS",
+)
+SINGLE_THREAD_ENVIRONMENT = dict.fromkeys(BLAS_THREAD_VARIABLES, "1")
+SCHEDULER_TIMEOUT_S = 30.0
+"""s to reach an existing scheduler before giving up (exit 2)."""
+
+
+def default_worker_count() -> int:
+    """One worker per core this process may run on."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def local_cluster_kwargs(workers: int) -> dict[str, Any]:
+    return {
+        "n_workers": workers,
+        "threads_per_worker": 1,
+        "processes": True,
+        "dashboard_address": None,  # no web server (and no port to collide with another sweep's)
+        "env": SINGLE_THREAD_ENVIRONMENT,
+        "silence_logs": logging.ERROR,  # a killed worker is retried; the progress line says enough
+    }
+
+
+@contextmanager
+def dask_client(scheduler: str | None = None, workers: int | None = None) -> Iterator[Client]:
+    """A client of ``scheduler`` (``tcp://HOST:PORT``), or of a LocalCluster of ``workers`` (default: one per
+    core) that lives as long as the context."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout=SCHEDULER_TIMEOUT_S)  # type: ignore[no-untyped-call]
+        except (OSError, TimeoutError, ValueError) as error:
+            raise SweepError(f"--scheduler {scheduler}: cannot reach it: {error}") from None
+        with client:
+            yield client
+        return
+    cluster = LocalCluster(**local_cluster_kwargs(workers or default_worker_count()))  # type: ignore[no-untyped-call]
+    with cluster, Client(cluster) as client:  # type: ignore[no-untyped-call]
+        yield client

@@ -1,0 +1,11 @@
+"""Exceptions of the sweep package."""
+
+from __future__ import annotations
+
+
+class SweepError(ValueError):
+    """A sweep that cannot start: the message names the file and the key (``parameters.0.path: ...``)."""
+
+
+class SweepOutputError(SweepError):
+    """The output directory cannot be used: it exists (without --resume) or holds another sweep."""

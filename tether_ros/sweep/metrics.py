@@ -1,0 +1,162 @@
+"""Named metric extractors, run on each finished case: a name in a sweep's ``metrics`` adds its columns.
+
+Every extractor reads the case's bag (the same messages `tether bag summary` reads) and returns plain
+Python values (float, bool, str), so a row is JSON as it is and Parquet once tabulated. A value the
+run does not define (the reset time of a run that never settles, the orbit of a body never released)
+is left out of the row, which pandas shows as missing. Columns of one event or body carry its name in
+brackets, as paths do: ``com_after[catch].apogee_radius``, ``released[throw.end2].c3``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # numpy and the bag readers are imported where a metric is computed, on the workers
+    from tether_ros.bags.analysis import TopicTable
+    from tether_ros.core.scenario import Scenario
+    from tether_ros.runner.headless import RunSummary
+
+MetricValue = float | bool | str
+Row = dict[str, MetricValue]
+
+ORBIT_ELEMENTS = ("semi_major_axis", "eccentricity", "perigee_radius", "apogee_radius", "period", "c3")
+RELEASED_ELEMENTS = ("perigee_radius", "apogee_radius", "c3", "escape")
+LOSS_KIND = 1
+"""PayloadEventRequest.KIND_LOSS, as reports carry it."""
+
+
+@dataclass
+class FinishedRun:
+    """A case after its run: its scenario, the runner's summary and its bag (read on demand, once)."""
+
+    scenario: Scenario
+    summary: RunSummary
+    bag: Path
+    _tables: dict[str, TopicTable] = field(default_factory=dict)
+
+    def topic(self, name: str) -> TopicTable:
+        from tether_ros.bags.analysis import read_topic
+
+        if name not in self._tables:
+            self._tables[name] = read_topic(self.bag, name)
+        return self._tables[name]
+
+    @cached_property
+    def states(self) -> TopicTable:
+        return self.topic("/tether/state")
+
+
+def com_orbit_after_events(run: FinishedRun) -> Row:
+    """The centre of mass's osculating elements just after each event (or group), by its report's id."""
+    events = run.topic("/tether/events")
+    row: Row = {}
+    for index, event_id in enumerate(events["id"]):
+        for element in ORBIT_ELEMENTS:
+            row[f"com_after[{event_id}].{element}"] = float(events[f"com_orbit_after.{element}"][index])
+    return row
+
+
+def released_orbits(run: FinishedRun) -> Row:
+    """Each released body's orbit at its release: perigee, apogee, C3 and whether it escapes."""
+    released = run.topic("/tether/released")
+    row: Row = {}
+    for index, body_id in enumerate(released["id"]):
+        prefix = f"released[{body_id}]"
+        if f"{prefix}.c3" in row:
+            continue  # later samples of the same body: two-body propagation, the same orbit
+        for element in RELEASED_ELEMENTS:
+            value = released[f"orbit.{element}"][index]
+            row[f"{prefix}.{element}"] = bool(value) if element == "escape" else float(value)
+    return row
+
+
+def reset_time(run: FinishedRun) -> Row:
+    """s from the last loss (or t = 0) until the COM offset stays within controller.axial_reset.tolerance."""
+    import numpy as np
+
+    states = run.states
+    time_s, offset = states["time_s"], states["com_offset"]
+    events = run.topic("/tether/events")
+    losses = [float(t) for t, kind in zip(events["time"], events["kind"], strict=True) if int(kind) == LOSS_KIND]
+    start = max(losses, default=0.0)
+    outside = np.nonzero(np.abs(offset) > run.scenario.controller.axial_reset.tolerance)[0]
+    if len(outside) == 0:
+        return {"reset_time": max(0.0, float(time_s[0]) - start)}
+    last = int(outside[-1])
+    if last + 1 >= len(time_s):
+        return {}  # never settled within the run
+    return {"reset_time": float(time_s[last + 1]) - start}
+
+
+def max_abs_z(run: FinishedRun) -> Row:
+    """m, the largest excursion of the facility along the tether."""
+    import numpy as np
+
+    return {"max_abs_z": float(np.max(np.abs(run.states["z"])))}
+
+
+def max_root_load(run: FinishedRun) -> Row:
+    """N and Pa, the largest root load and stress of either sub-span."""
+    import numpy as np
+
+    states = run.states
+    return {
+        "max_root_load": float(max(np.max(states["end1_root_load"]), np.max(states["end2_root_load"]))),
+        "max_root_stress": float(max(np.max(states["end1_root_stress"]), np.max(states["end2_root_stress"]))),
+    }
+
+
+def energy_balance(run: FinishedRun) -> Row:
+    """The largest ``|E - E_k - (W - W_k)| / |E_k|`` between events, from the first state ``k`` after each
+    event (W: motor and axial work); events themselves change the energy by what the payloads bring or take."""
+    import numpy as np
+
+    states = run.states
+    energy = states["total_energy"]
+    work = states["motor_work"] + states["axial_work"]
+    counts = states["event_count"]
+    worst = 0.0
+    for count in np.unique(counts):
+        index = np.nonzero(counts == count)[0]
+        first = int(index[0])
+        residual = np.abs(energy[index] - energy[first] - (work[index] - work[first])) / abs(energy[first])
+        worst = max(worst, float(np.max(residual)))
+    return {"energy_balance": worst}
+
+
+def final_spin_rate(run: FinishedRun) -> Row:
+    """rad/s, the inertial spin rate of the last state."""
+    return {"final_spin_rate": float(run.states["spin_rate"][-1])}
+
+
+def ended_early(run: FinishedRun) -> Row:
+    """Whether the run stopped before its duration (an end stop, a refused event), and why."""
+    from tether_ros.core.run import RunStatus
+
+    return {"ended_early": run.summary.status is not RunStatus.COMPLETED, "stop_reason": run.summary.stop_reason}
+
+
+METRICS: dict[str, Callable[[FinishedRun], Row]] = {
+    "com_orbit_after_events": com_orbit_after_events,
+    "released_orbits": released_orbits,
+    "reset_time": reset_time,
+    "max_abs_z": max_abs_z,
+    "max_root_load": max_root_load,
+    "energy_balance": energy_balance,
+    "final_spin_rate": final_spin_rate,
+    "ended_early": ended_early,
+}
+"""Metric name (as a sweep file lists it) to its extractor; the README lists their columns."""
+
+
+def extract(run: FinishedRun, names: list[str]) -> Row:
+    """Every column of the named metrics, in their order."""
+    row: Row = {}
+    for name in names:
+        row.update(METRICS[name](run))
+    return {key: value for key, value in row.items() if not (isinstance(value, float) and math.isnan(value))}

@@ -1,0 +1,126 @@
+"""Figures chosen by the sweep's shape, one PNG per metric column under ``plots/``.
+
+- one axis (``line``): the metric against the parameter;
+- a grid of two (``grid``): a heat map over both, and the lines of each ``section`` of the sweep file;
+- draws (``monte_carlo``): a histogram of the metric and its scatter against each drawn parameter;
+- anything else (``table``): histograms.
+
+Columns that do not vary (a constant mass, a flag that never flips) are left out: a flat figure says less
+than the summary's table.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from tether_ros.sweep.cases import Shape
+from tether_ros.sweep.results import metric_columns
+from tether_ros.sweep.spec import LoadedSweep
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
+
+PLOTS_DIRECTORY = "plots"
+MAX_FIGURES = 60
+"""Metric columns drawn at most (a sweep of many events or bodies has many columns)."""
+HISTOGRAM_BINS = 30
+FIGURE_SIZE_IN = (6.4, 4.2)
+DPI = 110
+
+
+def _file_name(*parts: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", "-".join(parts)).strip("_") + ".png"
+
+
+def _plotted(table: pd.DataFrame, sweep: LoadedSweep) -> list[str]:
+    import pandas as pd
+
+    columns = []
+    for column in metric_columns(table, sweep):
+        values = pd.to_numeric(table[column], errors="coerce").astype(float)
+        finite = values[values.map(math.isfinite)]
+        if pd.api.types.is_numeric_dtype(table[column]) and finite.nunique() > 1:
+            columns.append(column)
+    return columns[:MAX_FIGURES]
+
+
+def _figure() -> Figure:
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=FIGURE_SIZE_IN, layout="constrained")
+
+
+def _line(table: pd.DataFrame, x: str, y: str, title: str) -> Figure:
+    figure = _figure()
+    axes = figure.add_subplot()
+    ordered = table.sort_values(x)
+    axes.plot(ordered[x].astype(float), ordered[y].astype(float), marker="o", markersize=3)
+    axes.set_xlabel(x)
+    axes.set_ylabel(y)
+    axes.set_title(title, fontsize="medium")
+    axes.grid(True, alpha=0.3)
+    return figure
+
+
+def _heat_map(table: pd.DataFrame, x: str, y: str, value: str) -> Figure:
+    grid = table.pivot_table(index=y, columns=x, values=value, aggfunc="first")
+    figure = _figure()
+    axes = figure.add_subplot()
+    mesh = axes.pcolormesh(
+        grid.columns.astype(float), grid.index.astype(float), grid.to_numpy(float), shading="nearest"
+    )
+    figure.colorbar(mesh, ax=axes, label=value)
+    axes.set_xlabel(x)
+    axes.set_ylabel(y)
+    return figure
+
+
+def _histogram_and_scatter(table: pd.DataFrame, value: str, parameters: list[str]) -> Figure:
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(FIGURE_SIZE_IN[0] * (1 + len(parameters)) / 2, FIGURE_SIZE_IN[1]), layout="constrained")
+    panels = figure.subplots(1, 1 + len(parameters), squeeze=False)[0]
+    values = table[value].astype(float)
+    panels[0].hist(values[values.map(math.isfinite)], bins=HISTOGRAM_BINS)
+    panels[0].set_xlabel(value)
+    panels[0].set_ylabel("cases")
+    for axes, parameter in zip(panels[1:], parameters, strict=True):
+        axes.scatter(table[parameter].astype(float), values, s=6)
+        axes.set_xlabel(parameter)
+        axes.set_ylabel(value)
+    return figure
+
+
+def write_plots(table: pd.DataFrame, sweep: LoadedSweep, shape: Shape, directory: Path) -> list[Path]:
+    """Draw the figures of ``table`` into ``directory/plots``; returns the files written."""
+    out = directory / PLOTS_DIRECTORY
+    out.mkdir(exist_ok=True)
+    spec = sweep.spec
+    axes = [parameter.column for parameter in spec.parameters if not parameter.is_distribution]
+    drawn = [parameter.column for parameter in spec.parameters if parameter.is_distribution]
+    done = table[table["status"] != "error"] if len(table) else table
+    written: list[Path] = []
+
+    def save(figure: Figure, name: str) -> None:
+        path = out / name
+        figure.savefig(path, dpi=DPI)
+        written.append(path)
+
+    for column in _plotted(done, sweep):
+        if shape == "line":
+            save(_line(done, axes[0], column, spec.name), _file_name(column))
+        elif shape == "grid":
+            save(_heat_map(done, axes[0], axes[1], column), _file_name(column, "map"))
+            for section in spec.sections:
+                held, value = next(iter(section.items()))
+                along = axes[1] if held == axes[0] else axes[0]
+                rows = done[done[held].astype(float) == float(value)]
+                if len(rows):
+                    save(_line(rows, along, column, f"{held} = {value}"), _file_name(column, f"{held}={value}"))
+        else:
+            save(_histogram_and_scatter(done, column, drawn if shape == "monte_carlo" else []), _file_name(column))
+    return written

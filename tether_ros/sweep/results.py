@@ -1,0 +1,141 @@
+"""The results of a sweep: one Parquet table (a row per case) and summary.md with its statistics.
+
+Columns, in order: ``case_index``, ``case_id``, the parameters (by name), ``sample`` (draws only), the
+metrics' columns in the order the metrics are listed, ``status`` (completed, end_stop, event_refused,
+error), ``error`` and ``wall_s``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import uuid
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from tether_ros.sweep.cases import Case, Shape
+from tether_ros.sweep.spec import LoadedSweep
+from tether_ros.sweep.task import ERROR_STATUS, read_result, result_path
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+TABLE_NAME = "results.parquet"
+SUMMARY_NAME = "summary.md"
+LEADING_COLUMNS = ("case_index", "case_id")
+TRAILING_COLUMNS = ("status", "error", "wall_s")
+QUANTILES = (0.05, 0.5, 0.95)
+ERRORS_LISTED = 20
+"""Failed cases named one by one in summary.md; the rest are counted."""
+
+
+def collect_rows(directory: Path, cases: Sequence[Case]) -> list[dict[str, Any]]:
+    """The row of every case that has one, in the sweep's order."""
+    rows = []
+    for case in cases:
+        path = result_path(directory, case.case_id)
+        if path.exists():
+            rows.append(read_result(path))
+    return rows
+
+
+def metric_columns(table: pd.DataFrame, sweep: LoadedSweep) -> list[str]:
+    """The metrics' columns: every column that is neither bookkeeping nor a parameter."""
+    fixed = set(LEADING_COLUMNS) | set(TRAILING_COLUMNS) | {"sample"}
+    fixed |= {parameter.column for parameter in sweep.spec.parameters}
+    return [column for column in table.columns if column not in fixed]
+
+
+def to_table(rows: Sequence[dict[str, Any]], sweep: LoadedSweep) -> pd.DataFrame:
+    import pandas as pd
+
+    parameters = [parameter.column for parameter in sweep.spec.parameters]
+    table = pd.DataFrame.from_records(list(rows))
+    if table.empty:
+        return pd.DataFrame(columns=[*LEADING_COLUMNS, *parameters, *TRAILING_COLUMNS])
+    middle = [column for column in table.columns if column not in (*LEADING_COLUMNS, *parameters, *TRAILING_COLUMNS)]
+    if "sample" in middle:
+        middle.remove("sample")
+        parameters.append("sample")
+    table = table[[*LEADING_COLUMNS, *parameters, *middle, *TRAILING_COLUMNS]]
+    return table.sort_values("case_index", kind="stable").reset_index(drop=True)
+
+
+def write_table(table: pd.DataFrame, path: Path) -> None:
+    """Parquet through pyarrow, written whole (temporary file, then os.replace)."""
+    temporary = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
+    table.to_parquet(temporary, engine="pyarrow", index=False)
+    os.replace(temporary, path)
+
+
+def _number(value: float) -> str:
+    if math.isnan(value):
+        return ""
+    return f"{value:.6g}"
+
+
+def summary_markdown(table: pd.DataFrame, sweep: LoadedSweep, shape: Shape, total: int) -> str:
+    """summary.md: the sweep, its cases by status, its failures, each metric's statistics, its fractions."""
+    import pandas as pd
+
+    spec = sweep.spec
+    lines = [f"# Sweep {spec.name}", ""]
+    if spec.description:
+        lines += [spec.description, ""]
+    lines += [f"Base scenario: `{sweep.base_path}`; shape: {shape}; {total} cases, {len(table)} with a result.", ""]
+    lines += ["| parameter | paths | values |", "|---|---|---|"]
+    for parameter in spec.parameters:
+        column = table[parameter.column] if parameter.column in table else pd.Series(dtype=float)
+        described = parameter.kind if parameter.is_distribution else f"{column.nunique()} values"
+        lines.append(
+            f"| {parameter.column} | {', '.join(f'`{path}`' for path in parameter.paths)} | {parameter.kind}: "
+            f"{getattr(parameter, parameter.kind)!r} ({described}) |".replace("\n", " ")
+        )
+    lines += ["", "| status | cases |", "|---|---|"]
+    for status, count in table["status"].value_counts().items() if len(table) else ():
+        lines.append(f"| {status} | {count} |")
+    failed = table[table["status"] == ERROR_STATUS] if len(table) else table
+    if len(failed):
+        lines += ["", "## Failed cases", ""]
+        for _, row in failed.head(ERRORS_LISTED).iterrows():
+            lines.append(f"- `{row['case_id']}`: {str(row['error']).splitlines()[0]}")
+        if len(failed) > ERRORS_LISTED:
+            lines.append(f"- and {len(failed) - ERRORS_LISTED} more (the table's `error` column)")
+    completed = table[table["status"] != ERROR_STATUS] if len(table) else table
+    numeric = [
+        column
+        for column in metric_columns(table, sweep)
+        if pd.api.types.is_numeric_dtype(table[column]) and not pd.api.types.is_bool_dtype(table[column])
+    ]
+    if numeric:
+        lines += ["", "## Metrics (cases with a result, failures left out)", ""]
+        lines += [
+            "| metric | count | mean | std | min | 5 % | median | 95 % | max |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
+        for column in numeric:
+            values = pd.to_numeric(completed[column], errors="coerce").astype(float)
+            finite = values[values.map(math.isfinite)]
+            statistics = [finite.mean(), finite.std(), finite.min(), *finite.quantile(list(QUANTILES)), finite.max()]
+            lines.append(f"| `{column}` | {len(finite)} | " + " | ".join(_number(float(v)) for v in statistics) + " |")
+    if spec.fractions:
+        lines += ["", "## Fractions", ""]
+        for fraction in spec.fractions:
+            if fraction.column not in table:
+                lines.append(f"- {fraction.name}: column `{fraction.column}` is not in the table")
+                continue
+            values = pd.to_numeric(completed[fraction.column], errors="coerce").astype(float)
+            inside = int(((values >= fraction.min) & (values <= fraction.max)).sum())
+            share = inside / len(completed) if len(completed) else float("nan")
+            lines.append(
+                f"- {fraction.name}: {inside} of {len(completed)} completed cases ({share:.1%}) have "
+                f"`{fraction.column}` in [{fraction.min:.6g}, {fraction.max:.6g}]"
+            )
+    wall = table["wall_s"].astype(float) if len(table) else pd.Series(dtype=float)
+    if len(wall):
+        lines += [
+            "",
+            f"Wall time per case: median {wall.median():.3g} s, max {wall.max():.3g} s, total {wall.sum():.4g} s.",
+        ]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,314 @@
+"""Sweep files: a base scenario, the parameters to vary, the metrics to keep; validated before anything starts.
+
+The schema is strict, as the scenario's: an unknown key, a wrong type, a path that does not exist in
+the base scenario, an unknown metric or a distribution without a seed is refused with a
+:class:`~tether_ros.sweep.errors.SweepError` naming the file and the key (``parameters.1.normal.std: ...``).
+The README's "Sweeps" section lists every key.
+"""
+
+from __future__ import annotations
+
+import math
+import stat
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from tether_ros.core.scenario import Scenario, ScenarioError, load_scenario, parse_scenario, read_yaml
+from tether_ros.sweep import paths
+from tether_ros.sweep.errors import SweepError
+from tether_ros.sweep.metrics import METRICS
+
+MAX_SWEEP_BYTES = 1024 * 1024
+"""Bytes of a sweep file (the shipped ones have under 3 KB)."""
+MAX_CASES = 100_000
+"""Cases of one sweep: each writes a result file; a million headless runs is beyond any cluster we know of."""
+MAX_NAME_CHARS = 80
+"""A sweep's name; each case's scenario is named ``<sweep>.<case id>``, within the scenario's 100 characters."""
+NAME_PATTERN = r"^[A-Za-z0-9_.-]+$"
+
+Number = int | float
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+DISTRIBUTIONS = ("uniform", "normal", "log_uniform", "choice")
+AXES = ("values", "range", "linspace")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+
+
+class Range(_Strict):
+    """``start``, ``start + step``, ... up to ``stop`` included, computed in decimal from the numbers as
+    written, so that ``-1 + 18 * 0.1`` is the float ``0.8`` a scenario file writes, not 0.8000000000000003."""
+
+    start: Number
+    stop: Number
+    step: Number
+
+    @model_validator(mode="after")
+    def _direction(self) -> Range:
+        if not all(math.isfinite(value) for value in (self.start, self.stop, self.step)):
+            raise ValueError("start, stop and step must be finite")
+        if self.step == 0 or (self.stop - self.start) * self.step < 0:
+            raise ValueError(f"step {self.step} never goes from {self.start} to {self.stop}")
+        return self
+
+
+class Linspace(_Strict):
+    """``num`` evenly spaced values from ``start`` to ``stop``, both included (numpy.linspace)."""
+
+    start: Finite
+    stop: Finite
+    num: Annotated[int, Field(ge=2, le=MAX_CASES)]
+
+
+class Uniform(_Strict):
+    low: Finite
+    high: Finite
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Uniform:
+        if not self.low < self.high:
+            raise ValueError(f"low ({self.low}) must be below high ({self.high})")
+        return self
+
+
+class Normal(_Strict):
+    mean: Finite
+    std: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+
+
+class LogUniform(_Strict):
+    """Uniform in the logarithm: ``exp(uniform(log low, log high))``."""
+
+    low: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+    high: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+
+    @model_validator(mode="after")
+    def _ordered(self) -> LogUniform:
+        if not self.low < self.high:
+            raise ValueError(f"low ({self.low}) must be below high ({self.high})")
+        return self
+
+
+class Choice(_Strict):
+    values: Annotated[list[Any], Field(min_length=1)]
+    weights: list[Annotated[float, Field(ge=0.0, allow_inf_nan=False)]] | None = None
+    """Relative, normalised to 1; equal when left out."""
+
+    @model_validator(mode="after")
+    def _weights(self) -> Choice:
+        if self.weights is not None:
+            if len(self.weights) != len(self.values):
+                raise ValueError(f"{len(self.weights)} weights for {len(self.values)} values")
+            if not sum(self.weights) > 0.0:
+                raise ValueError("weights must not all be 0")
+        return self
+
+
+class Parameter(_Strict):
+    path: str | Annotated[list[str], Field(min_length=1)]
+    """A dotted path into the scenario, or several set to the same value (events of one group)."""
+    name: Annotated[str, Field(min_length=1)] | None = None
+    """The column of the result table; the path when there is one."""
+    values: Annotated[list[Any], Field(min_length=1, max_length=MAX_CASES)] | None = None
+    range: Range | None = None
+    linspace: Linspace | None = None
+    uniform: Uniform | None = None
+    normal: Normal | None = None
+    log_uniform: LogUniform | None = None
+    choice: Choice | None = None
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Parameter:
+        given = [kind for kind in AXES + DISTRIBUTIONS if getattr(self, kind) is not None]
+        if len(given) != 1:
+            raise ValueError(
+                f"give exactly one of {', '.join(AXES + DISTRIBUTIONS)} (given: {', '.join(given) or 'none'})"
+            )
+        if isinstance(self.path, list) and self.name is None:
+            raise ValueError("a parameter of several paths needs a name")
+        return self
+
+    @property
+    def kind(self) -> str:
+        return next(kind for kind in AXES + DISTRIBUTIONS if getattr(self, kind) is not None)
+
+    @property
+    def is_distribution(self) -> bool:
+        return self.kind in DISTRIBUTIONS
+
+    @property
+    def paths(self) -> tuple[str, ...]:
+        return (self.path,) if isinstance(self.path, str) else tuple(self.path)
+
+    @property
+    def column(self) -> str:
+        return self.name if self.name is not None else self.paths[0]
+
+
+class Fraction(_Strict):
+    """Reported in summary.md: the fraction of completed cases whose ``column`` lies in [min, max]."""
+
+    name: Annotated[str, Field(min_length=1)]
+    column: Annotated[str, Field(min_length=1)]
+    min: Annotated[float, Field(allow_inf_nan=True)] = -math.inf
+    max: Annotated[float, Field(allow_inf_nan=True)] = math.inf
+
+
+class SweepSpec(_Strict):
+    name: Annotated[str, Field(min_length=1, max_length=MAX_NAME_CHARS, pattern=NAME_PATTERN)]
+    description: str = ""
+    base: Annotated[str, Field(min_length=1)]
+    """The base scenario file, relative to the sweep file."""
+    overrides: dict[str, Any] = Field(default_factory=dict)
+    """Fixed changes to the base, by path (a shorter duration, a trigger changed to a time)."""
+    parameters: Annotated[list[Parameter], Field(min_length=1)]
+    samples: Annotated[int, Field(ge=1, le=MAX_CASES)] | None = None
+    """Draws of the distributions (for each point of the grid of the other parameters)."""
+    seed: Annotated[int, Field(ge=0)] | None = None
+    """One seed for the whole sweep: each distribution draws from its own stream of it (numpy SeedSequence)."""
+    metrics: Annotated[list[str], Field(min_length=1)]
+    fractions: list[Fraction] = Field(default_factory=list)
+    sections: list[dict[str, Any]] = Field(default_factory=list)
+    """Grids of two: lines of every metric along one parameter with the other held, ``{name: value}``."""
+
+    @field_validator("metrics")
+    @classmethod
+    def _known_metrics(cls, names: list[str]) -> list[str]:
+        unknown = [name for name in names if name not in METRICS]
+        if unknown:
+            raise ValueError(f"unknown metric {unknown[0]!r} (known: {', '.join(METRICS)})")
+        if len(set(names)) != len(names):
+            raise ValueError("must not repeat a metric")
+        return names
+
+    @model_validator(mode="after")
+    def _consistent(self) -> SweepSpec:
+        distributions = any(parameter.is_distribution for parameter in self.parameters)
+        if distributions and (self.seed is None or self.samples is None):
+            raise ValueError("a sweep with distributions needs seed and samples")
+        if not distributions and self.samples is not None:
+            raise ValueError("samples is for distributions; this sweep has none")
+        columns = [parameter.column for parameter in self.parameters]
+        for index, column in enumerate(columns):
+            if column in columns[:index]:
+                raise _KeyedError(f"parameters.{index}.name", f"{column!r} names two parameters")
+        for index, parameter in enumerate(self.parameters):
+            if parameter.values is not None and len({repr(value) for value in parameter.values}) != len(
+                parameter.values
+            ):
+                raise _KeyedError(f"parameters.{index}.values", "must not repeat a value (cases would repeat)")
+        for index, section in enumerate(self.sections):
+            if len(section) != 1 or next(iter(section)) not in columns:
+                raise _KeyedError(
+                    f"sections.{index}", f"must be one {{parameter: value}} (parameters: {', '.join(columns)})"
+                )
+        return self
+
+
+class _KeyedError(ValueError):
+    def __init__(self, key: str, message: str) -> None:
+        super().__init__(message)
+        self.key = key
+
+
+@dataclass(frozen=True)
+class LoadedSweep:
+    """A validated sweep file with its base scenario, overrides applied."""
+
+    spec: SweepSpec
+    source: Path
+    base_path: Path
+    base: Scenario
+
+    @property
+    def base_document(self) -> dict[str, Any]:
+        document: dict[str, Any] = self.base.model_dump()
+        return document
+
+
+def _describe(error: ValidationError, source: str) -> str:
+    lines = []
+    for problem in error.errors():
+        parts = [str(part) for part in problem["loc"]]
+        cause = problem.get("ctx", {}).get("error")
+        if isinstance(cause, _KeyedError):
+            parts.append(cause.key)
+        message = problem["msg"].removeprefix("Value error, ")
+        if problem["type"] == "extra_forbidden":
+            message = "unknown key"
+        elif problem["type"] == "missing":
+            message = "missing required key"
+        lines.append(f"{source}: {'.'.join(parts) or '(top level)'}: {message}")
+    return "\n".join(lines)
+
+
+def parse_sweep(document: Any, source: str = "<sweep>") -> SweepSpec:
+    """Validate a parsed YAML document as a sweep (not yet against its base scenario)."""
+    if not isinstance(document, dict):
+        raise SweepError(f"{source}: a sweep must be a YAML mapping, not {type(document).__name__}")
+    try:
+        return SweepSpec.model_validate(document)
+    except ValidationError as error:
+        raise SweepError(_describe(error, source)) from None
+
+
+def _read_text(path: Path) -> str:
+    try:
+        status = path.stat()
+        if not stat.S_ISREG(status.st_mode):
+            raise SweepError(f"{path}: cannot read sweep: not a regular file")
+        if status.st_size > MAX_SWEEP_BYTES:
+            raise SweepError(f"{path}: cannot read sweep: {status.st_size:,} bytes, more than {MAX_SWEEP_BYTES:,}")
+        return path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise SweepError(f"{path}: cannot read sweep: {error.strerror or error}") from None
+    except UnicodeDecodeError as error:
+        raise SweepError(f"{path}: not UTF-8 ({error.reason} at offset {error.start})") from None
+
+
+def with_base(spec: SweepSpec, source: Path) -> LoadedSweep:
+    """Load the base scenario, apply the overrides and check every path against it."""
+    where = str(source)
+    base_path = (source.parent / spec.base) if not Path(spec.base).is_absolute() else Path(spec.base)
+    try:
+        base = load_scenario(base_path)
+    except ScenarioError as error:
+        raise SweepError(f"{where}: base: {error}") from None
+    document: dict[str, Any] = base.model_dump()
+    for key in spec.overrides:
+        try:
+            paths.check_exists(document, key)
+        except paths.PathError as error:
+            raise SweepError(f"{where}: overrides.{key}: {error}") from None
+    if spec.overrides:
+        try:
+            base = parse_scenario(paths.substitute(document, dict(spec.overrides)), f"{where}: overrides")
+        except ScenarioError as error:
+            raise SweepError(str(error)) from None
+        document = base.model_dump()
+    seen: dict[str, int] = {}
+    for index, parameter in enumerate(spec.parameters):
+        for path in parameter.paths:
+            try:
+                paths.check_exists(document, path)
+            except paths.PathError as error:
+                raise SweepError(f"{where}: parameters.{index}.path: {error}") from None
+            if path in seen:
+                raise SweepError(f"{where}: parameters.{index}.path: {path} is also varied by parameters.{seen[path]}")
+            seen[path] = index
+    return LoadedSweep(spec=spec, source=source, base_path=base_path, base=base)
+
+
+def load_sweep(path: str | Path) -> LoadedSweep:
+    """Read and validate a sweep file and its base scenario; raises :class:`SweepError` naming the key."""
+    source = Path(path)
+    text = _read_text(source)
+    try:
+        document = read_yaml(text, str(source))
+    except ScenarioError as error:
+        raise SweepError(str(error)) from None
+    return with_base(parse_sweep(document, str(source)), source)

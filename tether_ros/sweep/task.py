@@ -1,0 +1,109 @@
+"""One case on a worker: a headless run, its metrics, and its row written atomically.
+
+The row goes to ``cases/<case id>.json`` under the sweep's directory through a temporary file in the
+same directory and ``os.replace``, so a reader (the table, --resume) sees a whole row or none: a worker
+killed mid-write leaves only a ``.tmp`` file, which nothing reads. A task that Dask runs twice (its
+worker died after writing) writes the same row again over the first. A failing case is a row too,
+with status ``error`` and the exception in ``error``: a task never raises for its case.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import time
+import traceback
+import uuid
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+CASES_DIRECTORY = "cases"
+BAGS_DIRECTORY = "bags"
+SCRATCH_DIRECTORY = "scratch"
+RESULT_SUFFIX = ".json"
+TEMPORARY_SUFFIX = ".tmp"
+ERROR_STATUS = "error"
+ERROR_TRACEBACK_LINES = 3
+"""Lines of the traceback kept in a row's error after the exception's message: where it was raised."""
+
+
+@dataclass(frozen=True)
+class CaseJob:
+    """What a worker needs for one case; plain data, pickled to the worker."""
+
+    index: int
+    case_id: str
+    values: dict[str, Any]
+    document: dict[str, Any]
+    """The case's scenario, not yet validated (the worker validates it, so a bad value fails one case)."""
+    metrics: tuple[str, ...]
+    directory: Path
+    keep_bags: bool
+
+
+def result_path(directory: Path, case_id: str) -> Path:
+    return directory / CASES_DIRECTORY / f"{case_id}{RESULT_SUFFIX}"
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` whole or not at all (a temporary file, fsynced, then os.replace)."""
+    temporary = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}{TEMPORARY_SUFFIX}")
+    with temporary.open("w", encoding="utf-8") as stream:
+        stream.write(text)
+        stream.flush()
+        os.fsync(stream.fileno())
+    os.replace(temporary, path)
+
+
+def _error_text(error: BaseException) -> str:
+    frames = traceback.format_tb(error.__traceback__)[-ERROR_TRACEBACK_LINES:]
+    where = " | ".join(frame.strip().splitlines()[0] for frame in frames)
+    message = f"{type(error).__name__}: {error}"
+    return f"{message} (at {where})" if where else message
+
+
+def _run(job: CaseJob, bag: Path) -> dict[str, Any]:
+    from tether_ros.core.scenario import parse_scenario
+    from tether_ros.runner.headless import run_headless
+    from tether_ros.sweep.metrics import FinishedRun, extract
+
+    scenario = parse_scenario(job.document, f"case {job.case_id}")
+    summary = run_headless(scenario, bag)
+    metrics = extract(FinishedRun(scenario=scenario, summary=summary, bag=bag), list(job.metrics))
+    return {**metrics, "status": summary.status.value, "error": ""}
+
+
+def run_case(job: CaseJob) -> dict[str, Any]:
+    """Run one case, write its row and return it."""
+    started = time.monotonic()
+    token = f"{job.case_id}.{os.getpid()}.{uuid.uuid4().hex[:8]}"
+    kept = job.directory / BAGS_DIRECTORY / job.case_id
+    bag = (job.directory / BAGS_DIRECTORY if job.keep_bags else job.directory / SCRATCH_DIRECTORY) / f".{token}"
+    bag.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        outcome = _run(job, bag)
+    except Exception as error:  # a case that fails is a row of the table, not the end of the sweep
+        outcome = {"status": ERROR_STATUS, "error": _error_text(error)}
+    if job.keep_bags and bag.exists():
+        if kept.exists():  # a previous attempt of this task got this far: the same run, deterministic
+            shutil.rmtree(bag)
+        else:
+            os.replace(bag, kept)
+    else:
+        shutil.rmtree(bag, ignore_errors=True)
+    row = {
+        "case_index": job.index,
+        "case_id": job.case_id,
+        **job.values,
+        **outcome,
+        "wall_s": time.monotonic() - started,
+    }
+    write_atomically(result_path(job.directory, job.case_id), json.dumps(row))
+    return row
+
+
+def read_result(path: Path) -> dict[str, Any]:
+    row: dict[str, Any] = json.loads(path.read_text(encoding="utf-8"))
+    return row
