@@ -5,6 +5,7 @@
 #   make build      .venv with pinned versions, then tether_msgs and tether_ros built into install/
 #   make bench      run every benchmarks/bench_*.py
 #   make demo       the cislunar exchange of scenarios/demo.yaml through every node into bags/demo
+#   make sweep-demo 40 cases of the demo's Monte Carlo (sweeps/demo_monte_carlo.yaml) on Dask into bags/sweep_demo
 #   make report     run every validation case and write docs/validation/report.md with its figures
 #
 # pytest runs on PYTEST_JOBS processes (pytest-xdist; 0: in this process), each test module whole on
@@ -135,6 +136,14 @@ demo: build
 	@$(ENV) && ./tether sim scenarios/demo.yaml --output bags/demo
 	@$(ENV) && ./tether bag summary bags/demo
 	@$(ENV) && ./tether bag plot bags/demo bags/demo_plots
+
+# The first 40 draws of sweeps/demo_monte_carlo.yaml on a LocalCluster (a minute or two on 2 cores).
+# Overwrites only its own output, bags/sweep_demo.
+.PHONY: sweep-demo
+sweep-demo: build
+	@rm -rf bags/sweep_demo
+	@$(ENV) && ./tether sweep sweeps/demo_monte_carlo.yaml --output bags/sweep_demo --samples 40
+	@cat bags/sweep_demo/summary.md
 
 # Every case of shared/validation.md, headless on 2 processes (a few minutes); bags go to a temporary
 # directory. Replaces only the files of its previous generation in docs/validation/.

@@ -134,8 +134,8 @@ def case_scenario(sweep: LoadedSweep, case: Case) -> Scenario:
 
 
 def sweep_shape(spec: SweepSpec) -> Shape:
-    """What the plots show: lines for one axis, a heat map for two, histograms and scatter for draws."""
+    """What the plots show: lines for one axis, heat maps for more, histograms and scatter for draws."""
     axes = sum(not parameter.is_distribution for parameter in spec.parameters)
     if any(parameter.is_distribution for parameter in spec.parameters):
         return "monte_carlo" if axes == 0 else "table"
-    return {1: "line", 2: "grid"}.get(axes, "table")  # type: ignore[return-value]
+    return "line" if axes == 1 else "grid"

@@ -1,9 +1,10 @@
 """Figures chosen by the sweep's shape, one PNG per metric column under ``plots/``.
 
 - one axis (``line``): the metric against the parameter;
-- a grid of two (``grid``): a heat map over both, and the lines of each ``section`` of the sweep file;
+- a grid (``grid``): a heat map over the first two axes (one per value of any further axis), and for a
+  grid of two the lines of each ``section`` of the sweep file (a metric along one axis, the other held);
 - draws (``monte_carlo``): a histogram of the metric and its scatter against each drawn parameter;
-- anything else (``table``): histograms.
+- draws on a grid (``table``): histograms.
 
 Columns that do not vary (a constant mass, a flag that never flips) are left out: a flat figure says less
 than the summary's table.
@@ -27,6 +28,8 @@ if TYPE_CHECKING:
 PLOTS_DIRECTORY = "plots"
 MAX_FIGURES = 60
 """Metric columns drawn at most (a sweep of many events or bodies has many columns)."""
+MAX_FACETS = 12
+"""Heat maps per metric at most for a grid of more than two axes (one per value of the others)."""
 HISTOGRAM_BINS = 30
 FIGURE_SIZE_IN = (6.4, 4.2)
 DPI = 110
@@ -95,6 +98,15 @@ def _histogram_and_scatter(table: pd.DataFrame, value: str, parameters: list[str
     return figure
 
 
+def _facets(table: pd.DataFrame, others: list[str]) -> list[tuple[tuple[str, ...], pd.DataFrame]]:
+    """The table split by the values of the axes beyond the first two (one heat map each)."""
+    if not others:
+        return [((), table)]
+    groups = table.groupby(others, sort=True)
+    facets = [(tuple(f"{name}={value}" for name, value in zip(others, key, strict=True)), rows) for key, rows in groups]
+    return facets[:MAX_FACETS]
+
+
 def write_plots(table: pd.DataFrame, sweep: LoadedSweep, shape: Shape, directory: Path) -> list[Path]:
     """Draw the figures of ``table`` into ``directory/plots``; returns the files written."""
     out = directory / PLOTS_DIRECTORY
@@ -114,12 +126,13 @@ def write_plots(table: pd.DataFrame, sweep: LoadedSweep, shape: Shape, directory
         if shape == "line":
             save(_line(done, axes[0], column, spec.name), _file_name(column))
         elif shape == "grid":
-            save(_heat_map(done, axes[0], axes[1], column), _file_name(column, "map"))
+            for facet, rows in _facets(done, axes[2:]):
+                save(_heat_map(rows, axes[0], axes[1], column), _file_name(column, "map", *facet))
             for section in spec.sections:
                 held, value = next(iter(section.items()))
                 along = axes[1] if held == axes[0] else axes[0]
                 rows = done[done[held].astype(float) == float(value)]
-                if len(rows):
+                if len(rows) and len(axes) == 2:
                     save(_line(rows, along, column, f"{held} = {value}"), _file_name(column, f"{held}={value}"))
         else:
             save(_histogram_and_scatter(done, column, drawn if shape == "monte_carlo" else []), _file_name(column))
