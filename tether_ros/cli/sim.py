@@ -102,11 +102,8 @@ def sim(args: argparse.Namespace) -> int:
 
             with _interrupt_once():
                 return _report(run_headless(scenario, args.output, progress))
-        from tether_ros.core.build import build_run
         from tether_ros.runner.domains import DomainUnavailableError
         from tether_ros.runner.processes import ExecutableNotFoundError, RunOptions, run_processes
-
-        build_run(scenario)  # what the nodes will build: refused here, before a process or a bag exists
 
         options = RunOptions(wait_for=wait_for, wait_timeout_s=args.wait_timeout)
         announce = None if args.quiet else _announce
