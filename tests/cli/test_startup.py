@@ -1,6 +1,6 @@
 """`tether --help`, `tether version` and the help of each verb start without the heavy libraries.
 
-matplotlib, pandas and SciPy take seconds to import on a cold machine; they are imported by the
+matplotlib, pandas, SciPy and Dask take seconds to import on a cold machine; they are imported by the
 verbs that use them, when they run. Checked by the modules loaded, not by a time.
 """
 
@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 REPOSITORY_ROOT = Path(__file__).resolve().parents[2]
-HEAVY_PACKAGES = ("matplotlib", "pandas", "scipy")
+HEAVY_PACKAGES = ("matplotlib", "pandas", "scipy", "dask", "distributed")
 TIMEOUT_S = 60.0
 
 # Runs the tool in a fresh interpreter with its output swallowed, then prints which of the heavy
@@ -49,10 +49,18 @@ def heavy_packages_imported_by(*arguments: str) -> list[str]:
 
 @pytest.mark.parametrize(
     "arguments",
-    [["--help"], ["version"], ["sim", "--help"], ["play", "--help"], ["bag", "--help"], ["bag", "info", "--help"]],
+    [
+        ["--help"],
+        ["version"],
+        ["sim", "--help"],
+        ["play", "--help"],
+        ["bag", "--help"],
+        ["bag", "info", "--help"],
+        ["sweep", "--help"],
+    ],
     ids=" ".join,
 )
-def test_help_and_version_import_neither_matplotlib_nor_pandas_nor_scipy(arguments: list[str]) -> None:
+def test_help_and_version_import_neither_matplotlib_nor_pandas_nor_scipy_nor_dask(arguments: list[str]) -> None:
     assert heavy_packages_imported_by(*arguments) == []
 
 
