@@ -1,0 +1,81 @@
+"""Benchmark of `tether sweep`: 40 cases on the LocalCluster against the same 40 run one after another.
+
+The cases are S6 (a 50 % payload loss and the axial reset) cut to 300 s, about 0.6 s of wall time
+each, with the fraction lost drawn from a seeded uniform distribution. In the same run, once each (the
+machine is shared; one pass of each takes about half a minute):
+
+- serial: every case's task (headless run, metrics, row written) called in this process, in turn;
+- sweep: `run_sweep` on a LocalCluster of one single-threaded worker per core (started beforehand and
+  timed apart), table and summary included, no plots.
+
+Prints the throughput ratio (serial wall time over sweep wall time; the goal on 2 cores is 1.8x) and
+the overhead per case: worker time not spent inside the tasks, ``(sweep wall x workers - sum of the
+tasks' own wall times) / cases`` (scheduling, pickling, result collection, the table; the goal is
+under 50 ms). Timings are printed, never asserted.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+from tether_ros.sweep.api import jobs, run_sweep
+from tether_ros.sweep.cases import expand
+from tether_ros.sweep.cluster import dask_client, default_worker_count
+from tether_ros.sweep.spec import load_sweep
+from tether_ros.sweep.task import CASES_DIRECTORY, run_case
+
+REPOSITORY_ROOT = Path(__file__).resolve().parents[1]
+CASES = 40
+CASE_DURATION_S = 300.0
+SWEEP = {
+    "name": "bench",
+    "base": str(REPOSITORY_ROOT / "scenarios" / "s6_loss_circular_50.yaml"),
+    "overrides": {"duration": CASE_DURATION_S},
+    "parameters": [{"path": "events[loss_end2].fraction", "uniform": {"low": 0.05, "high": 0.95}}],
+    "samples": CASES,
+    "seed": 1,
+    "metrics": ["reset_time", "max_abs_z", "ended_early"],
+}
+
+
+def main() -> None:
+    with tempfile.TemporaryDirectory(prefix="bench_sweep_") as scratch:
+        root = Path(scratch)
+        sweep_file = root / "bench.yaml"
+        sweep_file.write_text(yaml.safe_dump(SWEEP), encoding="utf-8")
+        sweep = load_sweep(sweep_file)
+
+        serial_dir = root / "serial"
+        (serial_dir / CASES_DIRECTORY).mkdir(parents=True)
+        started = time.monotonic()
+        serial_rows = [run_case(job) for job in jobs(sweep, expand(sweep), serial_dir, keep_bags=False)]
+        serial_s = time.monotonic() - started
+
+        workers = default_worker_count()
+        started = time.monotonic()
+        with dask_client(workers=workers) as client:
+            startup_s = time.monotonic() - started
+            outcome = run_sweep(sweep, root / "sweep", client=client, progress=False, plots=False)
+        import pandas as pd
+
+        table = pd.read_parquet(outcome.table)
+        inside_s = float(table["wall_s"].sum())
+        overhead_ms = (outcome.wall_s * workers - inside_s) / CASES * 1e3
+        serial_inside_s = sum(float(row["wall_s"]) for row in serial_rows)
+        print(f"sweep of {CASES} cases (S6 cut to {CASE_DURATION_S:g} s), one pass each:")
+        print(f"  serial, one process: {serial_s:.2f} s ({serial_inside_s / CASES:.3f} s a case inside the task)")
+        print(
+            f"  LocalCluster, {workers} workers x 1 thread: {outcome.wall_s:.2f} s "
+            f"({inside_s / CASES:.3f} s a case inside the task; cluster start {startup_s:.2f} s, not counted)"
+        )
+        print(f"sweep vs serial throughput: {serial_s / outcome.wall_s:.2f}x (goal 1.8x on 2 cores)")
+        print(f"overhead per case on the cluster: {overhead_ms:.1f} ms (goal < 50 ms)")
+        print(f"failed cases: serial {sum(row['status'] == 'error' for row in serial_rows)}, sweep {outcome.failed}")
+
+
+if __name__ == "__main__":
+    main()
