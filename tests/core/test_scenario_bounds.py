@@ -70,6 +70,8 @@ HOSTILE_CASES = [
     ("s1_hanging", "initial_state.coordinates.theta_dot", 0.0, "initial_state"),
     ("s1_hanging", "initial_state.coordinates.z", 60_000.0, "initial_state.coordinates.z"),
     ("s6_loss_circular_50", "initial_state.coordinates.z", 30_000.0, "initial_state.coordinates.z"),
+    ("s1_hanging", "initial_state.coordinates.z_dot", -1.0, "initial_state.coordinates.z_dot"),
+    ("s1_hanging", "initial_state.coordinates.beta", 1e6, "initial_state.coordinates.beta"),
     ("s1_hanging", "control_step", 1e-12, "control_step"),
     ("s1_hanging", "control_step", 1e-6, "control_step"),
     ("s1_hanging", "duration", 3e9, "duration"),

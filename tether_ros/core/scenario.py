@@ -516,6 +516,12 @@ class Scenario(_Section):
                 )
             if z_max is not None and not abs(coordinates.z) <= z_max:
                 raise _KeyedError("initial_state.coordinates.z", f"{coordinates.z} m is beyond actuators.z_max")
+            # The coordinates the model holds fixed have no rate (and beta no angle) to start from.
+            if not self.axial_drive and coordinates.z_dot != 0.0:
+                raise _KeyedError("initial_state.coordinates.z_dot", "must be 0 without axial_drive: true")
+            for name in ("beta", "beta_dot"):
+                if self.outrigger is None and getattr(coordinates, name) != 0.0:
+                    raise _KeyedError(f"initial_state.coordinates.{name}", "must be 0 without an outrigger")
             key, lowest = "initial_state.coordinates.r", coordinates.r
         else:
             assert orbit is not None  # InitialState requires one of the two forms
