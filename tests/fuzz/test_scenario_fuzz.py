@@ -1,0 +1,118 @@
+"""Property: a mutated scenario loads and builds, or is refused with a ScenarioError; never anything else.
+
+And a scenario that loads and builds runs its first control steps with no exception (the run may end early
+at an end stop, and an event the core refuses is reported as a refusal, not raised). The mutations are
+those of the campaign (tests/fuzz/mutations.py), drawn by hypothesis so that a failure shrinks.
+
+Profiles: the default keeps the suite fast; ``HYPOTHESIS_PROFILE=campaign`` runs many more examples.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from hypothesis.errors import InvalidArgument
+
+from tether_ros.core.build import build_run
+from tether_ros.core.control import Controller
+from tether_ros.core.run import Run, RunStatus
+from tether_ros.core.scenario import ScenarioError, load_scenario
+from tether_ros.core.state import Controls
+
+from tests.fuzz.mutations import (
+    BAD_BYTES,
+    HOSTILE_NUMBERS,
+    HOSTILE_OTHERS,
+    RAW_TEXTS,
+    SCENARIO_NAMES,
+    dump,
+    load_base,
+    mutable_paths,
+    shortened,
+    with_bytes,
+    with_line_repeated,
+    with_raw,
+    with_value,
+)
+
+try:
+    settings.get_profile("campaign")  # the bag fuzz test may have registered it
+except InvalidArgument:
+    settings.register_profile("campaign", max_examples=2_000, deadline=None)
+CAMPAIGN = os.environ.get("HYPOTHESIS_PROFILE", "") == "campaign"
+FAST_EXAMPLES = 40
+"""Examples in `make test`: a few seconds (building and three steps take about 50 ms an example)."""
+EXAMPLES = settings(
+    settings.get_profile("campaign") if CAMPAIGN else None,
+    max_examples=settings.get_profile("campaign").max_examples if CAMPAIGN else FAST_EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+
+STEPS_RUN = 3
+"""Control steps run of a scenario that builds: enough for the first command, an event at t = 0, a cruise."""
+
+BASES = {name: shortened(load_base(name)) for name in SCENARIO_NAMES}
+
+hostile_values = st.one_of(
+    st.sampled_from(HOSTILE_NUMBERS + HOSTILE_OTHERS),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(min_value=-(10**400), max_value=10**400),
+    st.text(max_size=40),
+    st.lists(st.floats(), max_size=3),
+)
+
+
+@st.composite
+def mutated_files(draw: st.DrawFn) -> bytes:
+    """The bytes of one shipped scenario (cut short) with one hostile change."""
+    document: dict[str, Any] = BASES[draw(st.sampled_from(SCENARIO_NAMES))]
+    kind = draw(st.sampled_from(["value", "value", "value", "two values", "raw", "repeat", "bytes"]))
+    if kind in ("value", "two values"):
+        for _ in range(1 if kind == "value" else 2):
+            document = with_value(document, draw(st.sampled_from(mutable_paths(document))), draw(hostile_values))
+        return dump(document).encode()
+    if kind == "raw":
+        path = draw(st.sampled_from(mutable_paths(document)))
+        return with_raw(document, path, draw(st.sampled_from(RAW_TEXTS))).encode()
+    if kind == "repeat":
+        replacement = draw(st.sampled_from([None, "10.0", "1e308", "[]"]))
+        return with_line_repeated(dump(document), draw(st.integers(0, 200)), replacement).encode()
+    data = dump(document).encode()
+    return with_bytes(data, draw(st.integers(0, len(data))), draw(st.sampled_from(BAD_BYTES)))
+
+
+def _run_first_steps(path: Path) -> None:
+    """Load, build and run a few control steps as the headless runner does; a ScenarioError is a refusal."""
+    try:
+        scenario = load_scenario(path)
+        setup = build_run(scenario, str(path))
+    except ScenarioError as error:
+        message = str(error)
+    else:
+        message = ""
+    if message:
+        assert message.startswith(f"{path}: "), "the message names the file"
+        return
+    run = Run(setup)
+    controller = Controller(setup.controller)
+    while run.status is RunStatus.RUNNING and run.step < STEPS_RUN:
+        command = controller.command(run.control_inputs(), scenario.control_step)
+        report = run.advance(Controls(command.motor_torque, command.axial_force))
+        assert math.isfinite(report.outputs.total_energy), f"step {report.step}: the energy is not finite"
+        assert report.outputs.r > 0.0, f"step {report.step}: r = {report.outputs.r} (nan fails too)"
+
+
+@EXAMPLES
+@given(mutated_files())
+def test_a_mutated_scenario_is_refused_cleanly_or_runs(data: bytes) -> None:
+    with tempfile.TemporaryDirectory(prefix="scenario_fuzz_") as directory:
+        path = Path(directory) / "mutant.yaml"
+        path.write_bytes(data)
+        _run_first_steps(path)
