@@ -14,6 +14,7 @@ from typing import Any
 import yaml
 
 from .errors import BagError
+from .safe_yaml import UnsafeYamlError, load_yaml
 
 NANOSECONDS_PER_SECOND = 1_000_000_000
 INFINITE_DURATION_NS = 2**63 - 1  # RMW_DURATION_INFINITE
@@ -124,7 +125,7 @@ class QosProfile:
                 ),
                 avoid_ros_namespace_conventions=bool(data["avoid_ros_namespace_conventions"]),
             )
-        except (KeyError, TypeError, ValueError) as err:
+        except (KeyError, TypeError, ValueError, OverflowError) as err:
             raise InvalidQosError(f"malformed QoS profile {dict(data)!r}: {err}") from None
 
 
@@ -149,11 +150,14 @@ def profiles_from_yaml(data: object) -> list[QosProfile]:
         return []
     if isinstance(data, str):
         try:
-            data = yaml.safe_load(data)
-        except yaml.YAMLError as err:
-            raise InvalidQosError(f"offered_qos_profiles is not YAML: {err}") from None
+            data = load_yaml(data, "offered_qos_profiles")
+        except UnsafeYamlError as err:
+            raise InvalidQosError(str(err)) from None
         if data is None:
             return []
     if not isinstance(data, list):
         raise InvalidQosError(f"offered_qos_profiles must be a list, got {type(data).__name__}")
+    for item in data:
+        if not isinstance(item, Mapping):
+            raise InvalidQosError(f"offered_qos_profiles must be a list of mappings, got an item {item!r}")
     return [QosProfile.from_dict(item) for item in data]
