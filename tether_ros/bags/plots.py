@@ -640,5 +640,5 @@ def plot_comparison(differences: dict[str, NDArray[np.float64]], time_s: NDArray
         axes_list[-1].set_xlabel("simulation time (s)")
         figure.suptitle("Difference (second bag - first bag)")
         path.parent.mkdir(parents=True, exist_ok=True)
-        figure.savefig(path)
+        figure.savefig(path, format="png")  # exactly at path: with no suffix, matplotlib would add one
     return path

@@ -22,7 +22,7 @@ def recorded_scenario(reader: BagReader) -> RecordedScenario:
     """The scenario stored in the bag's custom data; empty when it has none or it is not a YAML mapping."""
     try:
         document = read_yaml(reader.scenario_text or "", "the recorded scenario")
-    except ScenarioError:
+    except (ScenarioError, RecursionError):  # nested too deep to parse: nothing can be read of it
         return {}
     return document if isinstance(document, Mapping) else {}
 

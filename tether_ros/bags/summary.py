@@ -23,10 +23,12 @@ def _kilometres(metres: float) -> str:
 
 
 def _truncated(reader: BagReader, checks: list[FileCheck]) -> list[str]:
-    """What can be said of a bag whose files do not end: which, and how much repair would recover."""
+    """What can be said of a bag whose files do not end or have damaged chunks: which, and what repair would keep."""
     listed = reader.metadata.message_count
     readable = sum(check.readable_messages for check in checks)
-    lines = [f"  INCOMPLETE: {check.describe()}" for check in checks if not check.complete]
+    lines = [
+        f"  {'DAMAGED' if check.complete else 'INCOMPLETE'}: {check.describe()}" for check in checks if not check.intact
+    ]
     lines.append(
         f"  {readable:,} of the {listed:,} messages metadata.yaml lists are readable; "
         f"`tether bag repair {reader.path}` makes them a valid bag to summarise"
@@ -40,7 +42,7 @@ def summarise(bag: Path | str) -> str:
     topics = reader.topics
     lines = [f"bag {reader.path}: scenario {reader.scenario_name or '(unknown)'}"]
     checks = reader.check_files()
-    if not all(check.complete for check in checks):
+    if not all(check.intact for check in checks):
         return "\n".join(lines + _truncated(reader, checks))
     state = read_topic(reader, STATE, ["step", "spin_rate", "com_offset", "total_energy"])
     if len(state):

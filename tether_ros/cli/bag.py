@@ -27,6 +27,7 @@ EXIT_OK = 0
 EXIT_DIFFERENT = 1
 EXIT_NOTHING_WRITTEN = 1
 NANOSECONDS_PER_SECOND = 1e9
+PNG_SUFFIX = ".png"
 
 Verb = Callable[[argparse.Namespace], int]
 
@@ -51,14 +52,14 @@ def _qos_summary(reader: BagReader, topic: str) -> str:
     return ", ".join(sorted({f"{p.reliability}/{p.durability}" for p in profiles})) or "-"
 
 
-def _print_truncation(reader: BagReader, checks: list[FileCheck]) -> None:
-    """Say which files do not end, and what is readable of them against what metadata.yaml claims."""
+def _print_damage(reader: BagReader, checks: list[FileCheck]) -> None:
+    """Say which files do not end or have damaged chunks, and what is readable of them against metadata.yaml."""
     meta = reader.metadata
     readable = sum(check.readable_messages for check in checks)
     ends = [check.readable_end_ns for check in checks if check.readable_messages]
     readable_until_s = (max(ends, default=meta.starting_time_ns) - meta.starting_time_ns) / NANOSECONDS_PER_SECOND
     for check in checks:
-        if not check.complete:
+        if not check.intact:
             print(f"WARNING:   {check.describe()}")
     print(
         f"WARNING:   readable: {readable} messages over {readable_until_s:.3f} s; metadata.yaml claims "
@@ -68,16 +69,19 @@ def _print_truncation(reader: BagReader, checks: list[FileCheck]) -> None:
 
 
 def info(args: argparse.Namespace) -> int:
-    """Print files, time span, message counts per topic and the scenario of a bag; warn when a file does not end."""
+    """Print files, time span, message counts per topic and the scenario of a bag; warn when a file does not end,
+    has damaged chunks, or holds other counts than metadata.yaml lists."""
     from tether_ros.bags.reader import BagReader
 
     reader = BagReader(args.bag)
     meta = reader.metadata
     checks = reader.check_files()
-    truncated = not all(check.complete for check in checks)
+    damaged = not all(check.intact for check in checks)
     print(f"bag:       {reader.path}")
-    if truncated:
-        _print_truncation(reader, checks)
+    if damaged:
+        _print_damage(reader, checks)
+    for line in reader.disagreements():
+        print(f"WARNING:   {line}; `tether bag repair {reader.path}` rebuilds metadata.yaml from the files")
     print(f"storage:   {meta.storage_identifier}, metadata version {meta.version}, ros_distro {meta.ros_distro}")
     for item in meta.files:
         print(f"file:      {item.path} ({item.message_count} messages)")
@@ -90,7 +94,7 @@ def info(args: argparse.Namespace) -> int:
     print("topics:")
     for topic in meta.topics:
         readable = sum(check.topic_counts.get(topic.name, 0) for check in checks)
-        counts = f"{topic.message_count:>9}" + (f"  {readable:>9}" if truncated else "")
+        counts = f"{topic.message_count:>9}" + (f"  {readable:>9}" if damaged else "")
         print(f"  {topic.name:<{width}}  {topic.type:<{type_width}}  {counts}  {_qos_summary(reader, topic.name)}")
     if args.scenario:
         print("scenario YAML:")
@@ -143,6 +147,10 @@ def compare(args: argparse.Namespace) -> int:
     """Compare fields of one topic of two bags; exit 1 when outside the tolerance."""
     from tether_ros.bags.compare import Tolerance, compare_bags
 
+    if args.plot is not None and args.plot.is_dir():
+        raise UsageError(f"--plot {args.plot} is a directory; name the .png file to write")
+    if args.plot is not None and args.plot.suffix.lower() != PNG_SUFFIX:
+        raise UsageError(f"--plot {args.plot}: the differences are drawn as PNG; name a {PNG_SUFFIX} file")
     tolerance = Tolerance(absolute=args.atol, relative=args.rtol)
     comparison = compare_bags(args.bag_a, args.bag_b, topic=args.topic, fields=args.fields, tolerance=tolerance)
     _print_comparison(comparison)
@@ -162,18 +170,23 @@ def summary(args: argparse.Namespace) -> int:
 
 
 def repair(args: argparse.Namespace) -> int:
-    """Rebuild the summary of truncated files and metadata.yaml; originals are kept."""
+    """Rebuild truncated or damaged files (dropping damaged chunks) and metadata.yaml; originals are kept."""
     from tether_ros.bags.repair import repair_bag
 
     result = repair_bag(args.bag)
     for item in result.files:
         if item.repaired:
+            dropped = f", {item.damaged_chunks} damaged chunk(s) dropped" if item.damaged_chunks else ""
             print(
-                f"repaired {item.path.name}: {item.message_count} messages kept, {item.discarded_bytes} bytes "
-                f"not carried over; original kept as {item.backup.name if item.backup else '-'}"
+                f"repaired {item.path.name}: {item.message_count} messages kept{dropped}, {item.discarded_bytes} "
+                f"bytes not carried over; original kept as {item.backup.name if item.backup else '-'}"
             )
         else:
             print(f"intact   {item.path.name}: {item.message_count} messages")
+    for path in result.left_out:
+        print(f"left out {path.name}: not listed in metadata.yaml nor named as a split of the bag; not changed")
+    for name in result.missing:
+        print(f"missing  {name}: listed in metadata.yaml but not in the bag; dropped from it")
     print(f"metadata.yaml rebuilt: {result.metadata.message_count} messages in {len(result.files)} file(s)")
     return EXIT_OK
 
@@ -251,7 +264,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     )
     parser.add_argument("--atol", type=float, default=0.0, help="absolute tolerance (default: 0)")
     parser.add_argument("--rtol", type=float, default=0.0, help="relative tolerance (default: 0)")
-    parser.add_argument("--plot", type=Path, help="also write the differences over time to this PNG file")
+    parser.add_argument("--plot", type=Path, help="also write the differences over time to this .png file")
 
     parser = _add(verbs, "summary", summary, "a run's events and the orbits of the bodies it released")
     parser.add_argument("bag", type=Path, help="bag directory")

@@ -13,10 +13,18 @@ def _comma_list(text: str) -> list[str]:
     return [item.strip() for item in text.split(",") if item.strip()]
 
 
+MAX_SECONDS = 1e12
+"""Largest time, rate or timeout the player takes (its parameters' range): about 31,700 years."""
+
+
 def _non_negative(text: str) -> float:
-    value = float(text)
-    if not value >= 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    """A finite number from 0 to :data:`MAX_SECONDS` (``inf`` would wait, or overflow, forever)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 0 <= value <= MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"must be a finite number from 0 to {MAX_SECONDS:g}, got {text}")
     return value
 
 
@@ -29,10 +37,18 @@ def play(args: argparse.Namespace) -> int:
         reader = BagReader(args.bag)
         for topic in [*(args.topics or ()), *(args.wait_for or ())]:
             reader.topic(topic)
+        reader.require_intact()  # a damaged chunk is refused here, not republished
     except BagError as error:
         raise UsageError(str(error)) from None
+    except OSError as error:
+        raise UsageError(f"{error.filename or args.bag}: {error.strerror or error}") from None
     if args.end and args.end <= args.start:
         raise UsageError(f"--end ({args.end} s) must be after --start ({args.start} s)")
+    duration_s = reader.metadata.duration_ns / 1e9
+    if args.start > duration_s:
+        raise UsageError(
+            f"--start ({args.start} s) is past the end of {args.bag} ({duration_s:.3f} s): nothing to play"
+        )
     # rclpy is imported only here, so that the other verbs work without ROS.
     from rclpy.parameter import Parameter
 

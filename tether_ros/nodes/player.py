@@ -13,6 +13,7 @@ subscribers have acknowledged every message.
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 import time
 from collections.abc import Sequence
@@ -34,6 +35,7 @@ from rclpy.utilities import try_shutdown
 from tether_ros.bags.errors import BagError
 from tether_ros.bags.rclpy_qos import publisher_for_recorded
 from tether_ros.bags.reader import BagReader
+from tether_ros.cli.play import MAX_SECONDS
 from tether_ros.nodes.common import parse_help
 from tether_ros.nodes.recorder import message_class
 
@@ -72,6 +74,7 @@ class Player(Node):
         self.settings = self._declare_settings()
         self.stop = stop or threading.Event()
         self.reader = BagReader(self.settings.bag)
+        self.reader.require_intact()  # a damaged chunk is refused, never republished
         bag_topics = self.reader.topics
         played = self.settings.topics or tuple(bag_topics)
         for topic in played:
@@ -100,7 +103,7 @@ class Player(Node):
         return self.declare_parameter(name, default, descriptor).value
 
     def _declare_settings(self) -> PlaySettings:
-        non_negative = [FloatingPointRange(from_value=0.0, to_value=1e12)]
+        non_negative = [FloatingPointRange(from_value=0.0, to_value=MAX_SECONDS)]
         bag = self._declare("bag", "", "bag directory to play (required)")
         if not bag:
             raise PlayerError("parameter bag (the bag directory to play) is required")
@@ -194,7 +197,11 @@ class Player(Node):
     def play(self) -> int:
         self.wait_for_subscribers()
         while True:
-            self.play_once()
+            if self.play_once() == 0 and self.settings.loop and not self.stop.is_set():
+                raise PlayerError(
+                    f"nothing to loop over: the window {self.settings.start_offset_s:g} s to "
+                    f"{self.settings.end_offset_s or 'the end'} of {self.settings.bag} holds no message played"
+                )
             if not self.settings.loop or self.stop.is_set():
                 break
         self.wait_for_acknowledgements()
@@ -222,7 +229,7 @@ def run(args: list[str] | None = None, parameter_overrides: Sequence[Parameter] 
         published = player.play()
         player.get_logger().info(f"published {published} messages from {player.settings.bag}")
     except BagError as error:
-        print(f"player: error: {error}", flush=True)
+        print(f"player: error: {error}", file=sys.stderr, flush=True)
         return 2
     finally:
         if player is not None:
