@@ -124,3 +124,15 @@ def test_a_looping_player_repeats_the_window_until_stopped(bag: Path, ros_enviro
     assert status == 0, err
     steps = np.asarray(received["steps"][: repeats * len(window)])
     np.testing.assert_array_equal(steps, np.tile(window, repeats))
+
+
+def test_a_loop_over_a_window_without_messages_stops_with_an_error(bag: Path, ros_environment: dict[str, str]) -> None:
+    """Issue 16 item 11: `--loop` over an empty window spun forever; it now stops, naming the window."""
+    player = start_python(
+        ["-m", "tether_ros.cli.main", "play", str(bag), "--topics", "/tether/events", "--loop", "--rate", "0",
+         "--start", "1", "--end", "2"],
+        ros_environment,
+    )  # fmt: skip
+    status, err = _finish(player)
+    assert status == 2, err
+    assert "nothing to loop over" in err
