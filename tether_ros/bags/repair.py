@@ -1,10 +1,12 @@
 """Make an interrupted recording readable again, without destroying anything.
 
 A recorder that is killed leaves ``.mcap`` files without summary or footer (and possibly a
-record cut in half) and a ``metadata.yaml`` that lags behind. Repair keeps every complete
-record of the data section up to the first incomplete or corrupt one, rewrites each broken
-file as a valid MCAP file (the original is kept beside it as ``<file>.corrupt``), and
-rebuilds ``metadata.yaml`` from what the files hold, keeping the old custom data.
+record cut in half) and a ``metadata.yaml`` that lags behind; a disk or a copy can flip or zero
+bytes anywhere. :func:`inspect_file` is the one detector of what a file holds and how it is
+damaged (the summary's checksum, each chunk's CRC and header). Repair keeps every sound record
+and chunk (dropping and counting damaged chunks), rewrites each broken file as a valid MCAP file
+(the original is kept beside it as ``<file>.corrupt``), and rebuilds ``metadata.yaml`` from what
+the files hold, keeping the old custom data.
 """
 
 from __future__ import annotations
