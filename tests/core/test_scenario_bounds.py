@@ -78,6 +78,8 @@ HOSTILE_CASES = [
     ("s1_hanging", "duration", 10**300, "duration"),
     ("s1_hanging", "integrator.atol", math.inf, "integrator.atol"),
     ("s1_hanging", "integrator.rtol", 1e-300, "integrator.rtol"),
+    ("s1_hanging", "integrator.atol", 1e-200, "integrator.atol"),
+    ("s7_capture_ideal", "tether.taper.strength", 1e7, "tether.taper"),
     ("s1_hanging", "time.rate", 1e-300, "time.rate"),
     ("s1_hanging", "record.split_size", 0.5, "record.split_size"),
     ("s1_hanging", "record.split_duration", 1e-9, "record.split_duration"),
@@ -232,10 +234,11 @@ def test_a_taper_overflowing_its_density_is_refused_by_the_schema() -> None:
         schema.parse_scenario(document, "case.yaml")
 
 
-def test_a_design_tip_mass_at_the_bound_builds_a_finite_state() -> None:
-    """Issue 16 item 15: 1e308 gave state.r = nan; at the bound the state is finite."""
-    document = _changed(_document("s7_capture_ideal"), "tether.taper.design_tip_mass", schema.MAX_MASS_KG)
-    document["facility"]["mass"] = schema.MAX_MASS_KG
-    setup = build_run(schema.parse_scenario(document, "case.yaml"))
-    assert math.isfinite(setup.initial_state.r)
-    assert setup.initial_state.r == pytest.approx(6.728e6, rel=0.01)
+def test_a_tether_heavier_than_any_body_may_be_is_refused_naming_its_mass_law() -> None:
+    """Issue 16 item 15: design_tip_mass 1e308 gave state.r = nan; a tether over MAX_MASS_KG is refused."""
+    document = _changed(_document(), "tether.cross_section_area", 1.0)
+    document["tether"]["material_density"] = schema.MAX_DENSITY_KGPM3
+    with pytest.raises(
+        ScenarioError, match=r"tether.cross_section_area: makes a tether of 1e\+10 kg, more than 1e\+09"
+    ):
+        schema.parse_scenario(document, "case.yaml")

@@ -25,6 +25,7 @@ from pydantic import (
 
 from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
 from tether_ros.core.orbits import EARTH_RADIUS_M
+from tether_ros.core.tether import TaperedTether, tapered_subspan_mass
 
 
 class ScenarioError(ValueError):
@@ -63,8 +64,8 @@ MAX_ORBIT_RADIUS_M = 1e9
 MU_RANGE_FACTOR = 10.0
 """earth.mu within this factor of the papers' value: the radius bounds are the Earth's, not another body's."""
 MAX_MASS_KG = 1e9
-"""kg, any body (a million tonnes, over a thousand times the ISS); with the smallest body mass below, mass
-ratios stay under 1e12, so the mass matrix keeps four significant digits and never turns singular."""
+"""kg, any body, the tether too (a million tonnes, over a thousand times the ISS); with the smallest body mass
+below, mass ratios stay under 1e12, so the mass matrix keeps four significant digits and never turns singular."""
 MIN_MASS_KG = 1e-3
 """kg, the lightest body that may carry a mass of its own (facility, counter-mass, captured payload)."""
 MAX_MASS_RATIO = 1e6
@@ -90,6 +91,9 @@ MAX_DAMPING_RATIO = 100.0
 """The axial reset's damping ratio: far above critical (1) it only slows the reset down."""
 MIN_TOLERANCE = 100 * 2.220446049250313e-16
 """rtol below 100 machine epsilons is raised to it by scipy's solve_ivp anyway."""
+MIN_ATOL = 1e-20
+"""The integrator's smallest absolute tolerance: each state component's error is scaled by atol + rtol |y|,
+and at 1e-200 that scale overflows the error norm on a component that starts at 0 (the work integrals)."""
 MAX_ATOL = 1.0
 """The integrator's absolute tolerance, in SI units of every state component (m, rad, m/s)."""
 MIN_TIME_RATE = 1e-3
@@ -175,7 +179,10 @@ class Tether(_Section):
         if (self.cross_section_area is None) == (self.taper is None):
             raise ValueError("give exactly one of cross_section_area (uniform) and taper")
         taper = self.taper
-        if taper is not None:
+        if taper is None:
+            assert self.cross_section_area is not None
+            key, mass = "cross_section_area", 2.0 * self.half_length * self.material_density * self.cross_section_area
+        else:
             exponent = self.material_density * taper.design_tip_speed**2 / (2.0 * taper.strength)
             if not exponent <= MAX_TAPER_EXPONENT:
                 raise _KeyedError(
@@ -183,6 +190,21 @@ class Tether(_Section):
                     f"{taper.design_tip_speed} m/s makes the taper exponent rho V_d^2 / (2 sigma) {exponent:.4g}, "
                     f"above {MAX_TAPER_EXPONENT:g}: the tether's density would overflow",
                 )
+            key, mass = (
+                "taper",
+                2.0
+                * tapered_subspan_mass(
+                    TaperedTether(
+                        self.half_length,
+                        self.material_density,
+                        taper.strength,
+                        taper.design_tip_speed,
+                        taper.design_tip_mass,
+                    )
+                ),
+            )
+        if not mass <= MAX_MASS_KG:
+            raise _KeyedError(key, f"makes a tether of {mass:.4g} kg, more than {MAX_MASS_KG:g} kg")
         return self
 
 
@@ -375,7 +397,7 @@ class Event(_Section):
 class Integrator(_Section):
     method: Literal["DOP853", "RK45", "Radau", "LSODA"] = "DOP853"
     rtol: Annotated[float, Field(ge=MIN_TOLERANCE, lt=1.0, allow_inf_nan=False)] = 1e-10
-    atol: Annotated[float, Field(gt=0.0, le=MAX_ATOL, allow_inf_nan=False)] = 1e-12
+    atol: Annotated[float, Field(ge=MIN_ATOL, le=MAX_ATOL, allow_inf_nan=False)] = 1e-12
 
 
 class Time(_Section):
