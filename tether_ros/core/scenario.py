@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import re
 import stat
+import sys
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -46,10 +47,9 @@ class _KeyedError(ValueError):
 
 STAMP_MAX_S = 2**31 - 1
 """s; builtin_interfaces/Time counts seconds in an int32: no time of a run (duration, event) may exceed it."""
-STAMP_RESOLUTION_S = 1e-9
-"""s; stamps and the run's clock count whole nanoseconds."""
 MIN_CONTROL_STEP_S = 1e-6
-"""s; a thousand stamp ticks, so that rounding the step to whole nanoseconds changes it by under 0.1 %."""
+"""s; stamps and the run's clock count whole nanoseconds: a step of at least a thousand changes by under 0.1 %
+when rounded to them (1e-12 rounded to 0 ns, and the run never advanced)."""
 MAX_CONTROL_STEPS = 1_000_000
 """Control steps in a run: each writes about a kilobyte of messages, so a run stays under about a GB of bag
 and a quarter of an hour headless (the shipped runs have at most 9,000)."""
@@ -72,7 +72,7 @@ MAX_MASS_RATIO = 1e6
 """The whole configuration's mass over the facility's: a facility lighter than a millionth of what it rides
 on makes the axial motion so stiff that the integrator crawls (or the mass matrix turns singular)."""
 MAX_LENGTH_M = 1e7
-"""m, lengths and body radii: a tether longer than this would reach into the Earth from any orbit."""
+"""m, lengths and body radii: the Earth's radius and more (the papers' tethers are 10 to 50 km long)."""
 MIN_LENGTH_M = 1e-3
 """m, the shortest tether or outrigger arm; shorter ones turn the mass moments to rounding."""
 MAX_SPEED_MPS = 1e5
@@ -89,8 +89,8 @@ MAX_TAPER_EXPONENT = 700.0
 """rho V_d^2 / (2 sigma) of the taper: exp() of more overflows a float (at 709.8)."""
 MAX_DAMPING_RATIO = 100.0
 """The axial reset's damping ratio: far above critical (1) it only slows the reset down."""
-MIN_TOLERANCE = 100 * 2.220446049250313e-16
-"""rtol below 100 machine epsilons is raised to it by scipy's solve_ivp anyway."""
+MIN_RTOL = 100 * sys.float_info.epsilon
+"""The integrator's smallest relative tolerance: scipy's solve_ivp raises a smaller one to this anyway."""
 MIN_ATOL = 1e-20
 """The integrator's smallest absolute tolerance: each state component's error is scaled by atol + rtol |y|,
 and at 1e-200 that scale overflows the error norm on a component that starts at 0 (the work integrals)."""
@@ -114,7 +114,6 @@ MAX_NESTING_DEPTH = 32
 """Nesting of a scenario's YAML: the schema's deepest value (events.N.velocity.vector.N) is 6 levels down."""
 
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Mass = Annotated[float, Field(ge=MIN_MASS_KG, le=MAX_MASS_KG, allow_inf_nan=False)]
 """kg, a body that must have a mass."""
@@ -396,7 +395,7 @@ class Event(_Section):
 
 class Integrator(_Section):
     method: Literal["DOP853", "RK45", "Radau", "LSODA"] = "DOP853"
-    rtol: Annotated[float, Field(ge=MIN_TOLERANCE, lt=1.0, allow_inf_nan=False)] = 1e-10
+    rtol: Annotated[float, Field(ge=MIN_RTOL, lt=1.0, allow_inf_nan=False)] = 1e-10
     atol: Annotated[float, Field(ge=MIN_ATOL, le=MAX_ATOL, allow_inf_nan=False)] = 1e-12
 
 
