@@ -4,11 +4,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from tether_ros.core import build
 from tether_ros.core.build import build_run
+from tether_ros.core.errors import ModelParameterError
 from tether_ros.core.outputs import derived_outputs
-from tether_ros.core.scenario import load_scenario
+from tether_ros.core.scenario import ScenarioError, load_scenario
 from tether_ros.core.state import Controls
 from tether_ros.core.tether import TaperedTether
 
@@ -39,3 +42,28 @@ def test_the_sun_case_starts_at_perigee_of_the_published_orbit_with_the_publishe
     assert outputs.com_orbit.apogee_radius == pytest.approx(1.036e7, rel=1e-12)
     assert outputs.spin_rate == pytest.approx(0.2307959, abs=1e-7)
     assert outputs.end1_mass == pytest.approx(200.0, rel=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("raised", "named"),
+    [
+        (np.linalg.LinAlgError("Singular matrix"), "facility, tether, ends: Singular matrix"),
+        (OverflowError("(34, 'Numerical result out of range')"), "facility, tether, ends: (34"),
+        (ZeroDivisionError("float division by zero"), "facility, tether, ends: float division by zero"),
+        (ModelParameterError("limits.z_max", 3.0, "must be < 2"), "actuators.z_max: limits.z_max = 3.0: must be < 2"),
+        (ModelParameterError("end_body.radius", -1.0, "must be >= 0"), "ends.radius: end_body.radius = -1.0"),
+    ],
+    ids=lambda item: type(item).__name__ if isinstance(item, Exception) else "",
+)
+def test_what_the_core_raises_while_building_is_a_scenario_error_naming_the_key(
+    monkeypatch: pytest.MonkeyPatch, raised: Exception, named: str
+) -> None:
+    """The edge: whatever slips past the schema is reported as a validation error, never a traceback."""
+
+    def failing(scenario: object) -> None:
+        raise raised
+
+    monkeypatch.setattr(build, "build_configuration", failing)
+    with pytest.raises(ScenarioError) as caught:
+        build.build_run(load_scenario(SCENARIOS[0]), "case.yaml")
+    assert str(caught.value).startswith(f"case.yaml: {named}")
