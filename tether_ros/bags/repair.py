@@ -19,6 +19,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from io import BytesIO
 from pathlib import Path
+from typing import BinaryIO
 
 import zstandard
 from mcap.data_stream import ReadDataStream
@@ -294,6 +295,14 @@ def _read_by_summary(content: FileContent, data: mmap.mmap, summary: Summary, ke
             _count(content, channel_id, statistics.message_start_time, statistics.message_end_time, count)
 
 
+def _mapped(path: Path, stream: BinaryIO, size: int) -> mmap.mmap:
+    """The file mapped for reading (pages are read as they are used); :class:`RepairError` if it cannot be."""
+    try:
+        return mmap.mmap(stream.fileno(), 0, access=mmap.ACCESS_READ)
+    except OSError as err:
+        raise RepairError(f"{path}: its {size:,} bytes cannot be mapped to be read ({err.strerror})") from None
+
+
 def inspect_file(path: Path, keep_messages: bool = False) -> FileContent:
     """What ``path`` holds and how it is damaged: the one place that knows what an intact file is.
 
@@ -306,7 +315,7 @@ def inspect_file(path: Path, keep_messages: bool = False) -> FileContent:
     content = FileContent(path)
     if size == 0:
         raise RepairError(f"{path}: empty (0 bytes), not an MCAP file")
-    with path.open("rb") as stream, mmap.mmap(stream.fileno(), 0, access=mmap.ACCESS_READ) as data:
+    with path.open("rb") as stream, _mapped(path, stream, size) as data:
         _check_magic(path, data, size)
         summary = _summary(path, data, size)
         if summary is not None and (summary.chunk_indexes or not summary.statistics.message_count):  # type: ignore[union-attr]
