@@ -29,6 +29,7 @@ from tether_ros.core.model import (
     MotorReaction,
     TetherModel,
 )
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.state import Controls, MotionState, StateLayout
 from tether_ros.core.sympy_reference import derive_reference
 from tether_ros.core.tether import FloatArray, UniformTether
@@ -79,7 +80,7 @@ def main() -> None:
     layout = StateLayout.of(config)
     start_vector = layout.pack(S4_START)
 
-    hand_seconds, hand = timed(lambda: advance(config, S4_START, controls, DURATION_S, settings=SETTINGS))
+    hand_seconds, hand = timed(lambda: advance(RigidPlant(config), S4_START, controls, DURATION_S, settings=SETTINGS))
     derivation_start = time.perf_counter()
     reference = derive_reference(config, controls, S4_START)
     derivation_seconds = time.perf_counter() - derivation_start

@@ -1,4 +1,4 @@
-"""The cruise: one solver across control-step boundaries, handing over to advance() where it must."""
+"""The carried leg: one solver across control-step boundaries, handing over to located legs where it must."""
 
 from __future__ import annotations
 
@@ -11,9 +11,9 @@ from scipy.integrate import solve_ivp
 
 from tether_ros.core.build import build_run
 from tether_ros.core.control import Controller
-from tether_ros.core.cruise import Cruise
 from tether_ros.core.dynamics import EquationsOfMotion
-from tether_ros.core.integrator import IntegratorSettings, StepStatus, advance
+from tether_ros.core.integrator import IntegratorSettings, Leg, StepStatus, advance
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.run import Run, RunStatus
 from tether_ros.core.scenario import Event, Scenario, load_scenario
 from tether_ros.core.state import Controls, StateLayout
@@ -35,7 +35,7 @@ def test_a_cruise_samples_exactly_what_one_solve_ivp_call_over_the_span_gives() 
     config, start, controls = cartmell_config(), s4_state(), Controls(motor_torque=5e6)
     control_step = 100.0
     boundaries = np.arange(1, 61) * control_step
-    cruise = Cruise(config, start, controls, SETTINGS, float(boundaries[-1]), max_step=control_step)
+    cruise = Leg(RigidPlant(config), start, controls, SETTINGS, float(boundaries[-1]), max_step=control_step)
     layout = StateLayout.of(config)
     sampled = np.array([layout.pack(cruise.reach(float(t))) for t in boundaries])  # type: ignore[arg-type]
     reference = solve_ivp(
@@ -60,9 +60,9 @@ def test_a_cruise_gives_way_when_a_step_crosses_an_end_stop() -> None:
     config = axial_config()
     start = hanging_state(config)
     controls = Controls(axial_force=-500.0)
-    contact = advance(config, start, controls, 5000.0)
+    contact = advance(RigidPlant(config), start, controls, 5000.0)
     assert contact.status is StepStatus.END_STOP
-    cruise = Cruise(config, start, controls, SETTINGS, 5000.0)
+    cruise = Leg(RigidPlant(config), start, controls, SETTINGS, 5000.0)
     boundaries = np.arange(1.0, 5000.0, 10.0)
     reached = [cruise.reach(float(t)) for t in boundaries if t < contact.state.time - 1000.0]
     assert all(state is not None and state.z > -Z_MAX for state in reached)
@@ -74,7 +74,7 @@ def test_an_open_loop_run_matches_chained_fresh_steps_within_the_tolerance() -> 
         run = Run(build_run(scenario("s4_spinup_elliptic", duration=3000.0)), cruise=cruise)
         while run.status is RunStatus.RUNNING:
             run.advance(Controls(motor_torque=run.setup.scenario.controller.motor_torque))
-        return StateLayout.of(run.configuration).pack(run.state)
+        return run.plant.layout.pack(run.state)
 
     np.testing.assert_allclose(run_s4(True), run_s4(False), rtol=1e-8, atol=1e-6)
 
@@ -82,10 +82,10 @@ def test_an_open_loop_run_matches_chained_fresh_steps_within_the_tolerance() -> 
 def test_a_run_at_an_end_stop_reports_the_contact_where_advance_finds_it() -> None:
     config = axial_config()
     start = hanging_state(config)
-    contact = advance(config, start, Controls(axial_force=-500.0), 5000.0)
+    contact = advance(RigidPlant(config), start, Controls(axial_force=-500.0), 5000.0)
     setup = build_run(scenario("s6_loss_circular_50", duration=5000.0, control_step=10.0, events=[]))
     run = Run(setup)
-    run.configuration, run.state = config, start
+    run.plant, run.state = RigidPlant(config), start
     while run.status is RunStatus.RUNNING:
         run.advance(Controls(axial_force=-500.0))
     assert run.status is RunStatus.END_STOP
@@ -97,16 +97,16 @@ def test_new_controls_or_a_pending_event_restart_the_solver_at_the_boundary() ->
     loss = Event(id="drop", kind="loss", end=2, time=27.5, fraction=0.5)
     run = Run(build_run(scenario("s1_hanging", duration=60.0, control_step=5.0, events=[loss])))
     run.advance(Controls())
-    first = run._cruise
+    first = run._stepper.leg
     run.advance(Controls())
-    assert run._cruise is first is not None
+    assert run._stepper.leg is first is not None
     run.advance(Controls(motor_torque=1.0))
-    assert run._cruise is not first
+    assert run._stepper.leg is not first
     while run.state.time < 25.0:
         run.advance(Controls())
     run.advance(Controls())  # the loss falls inside this step: advance() locates it
     assert run.event_count == 1
-    assert run._cruise is None
+    assert run._stepper.leg is None
 
 
 ENERGY_BALANCE = 1e-9

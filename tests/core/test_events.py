@@ -29,6 +29,7 @@ from tether_ros.core.kinematics import com_position, com_velocity, end_position,
 from tether_ros.core.model import Configuration
 from tether_ros.core.outputs import derived_outputs
 from tether_ros.core.released import ReleasedBodyState
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.state import Controls, MotionState
 from tether_ros.core.sun2017 import SUN_TABLE_1
 from tether_ros.core.tether import FloatArray
@@ -304,7 +305,7 @@ def test_bad_event_requests_are_refused_naming_the_problem() -> None:
 def test_end_stop_contact_stops_the_facility_and_keeps_the_momenta() -> None:
     config = cartmell_config(axial_drive=True, end2_payload=100.0, z_max=4000.0)
     start = replace(hanging_state(config), psi_dot=0.01)
-    result = advance(config, start, Controls(axial_force=-800.0), 5000.0)
+    result = advance(RigidPlant(config), start, Controls(axial_force=-800.0), 5000.0)
     assert result.status is StepStatus.END_STOP
     after, dissipated = end_stop_impact(config, result.state)
     assert after.z_dot == 0.0
@@ -319,7 +320,7 @@ def test_end_stop_contact_stops_the_facility_and_keeps_the_momenta() -> None:
 def test_capture_at_the_next_perigee_found_by_the_trigger() -> None:
     config = sun_config()
     start = state_from_com_orbit(config, SUN_PERIGEE, SUN_ECCENTRICITY, 0.0, 2.0, 0.3, spin_rate=sun_spin_rate())
-    result = advance(config, start, Controls(), 20_000.0, triggers=[PerigeeTrigger(after=0.0)])
+    result = advance(RigidPlant(config), start, Controls(), 20_000.0, triggers=[PerigeeTrigger(after=0.0)])
     assert result.status is StepStatus.TRIGGERED
     state = result.state
     position, velocity = com_position(config, state), com_velocity(config, state)

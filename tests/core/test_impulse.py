@@ -30,6 +30,8 @@ from tether_ros.core.model import (
     Outrigger,
     TetherModel,
 )
+from tether_ros.core.plant import Outcome
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.run import Run, RunStatus
 from tether_ros.core.scenario import parse_scenario
 from tether_ros.core.schedule import EventGroup, payload_velocity_spec
@@ -242,11 +244,13 @@ AppliedGroup = tuple[Configuration, MotionState, EventGroup, EventOutcome]
 def run_until_the_capture(monkeypatch: pytest.MonkeyPatch) -> AppliedGroup:
     """Run issue 17's scenario step by step as the headless runner does, keeping what the capture saw."""
     applied: list[AppliedGroup] = []
-    apply_group: Callable[[Configuration, MotionState, EventGroup], EventOutcome] = run_module.apply_group
+    apply_group: Callable[[RigidPlant, MotionState, EventGroup], Outcome[MotionState]] = run_module.apply_group
 
-    def recording(config: Configuration, state: MotionState, group: EventGroup) -> EventOutcome:
-        outcome = apply_group(config, state, group)
-        applied.append((config, state, group, outcome))
+    def recording(plant: RigidPlant, state: MotionState, group: EventGroup) -> Outcome[MotionState]:
+        outcome = apply_group(plant, state, group)
+        assert isinstance(outcome.plant, RigidPlant)
+        rigid = EventOutcome(outcome.plant.configuration, outcome.state, outcome.report, outcome.released)
+        applied.append((plant.configuration, state, group, rigid))
         return outcome
 
     monkeypatch.setattr(run_module, "apply_group", recording)

@@ -7,6 +7,7 @@ import pytest
 from tether_ros.core.errors import StateValueError
 from tether_ros.core.initial import hanging_orbit_rate, state_from_com_orbit, state_from_coordinates
 from tether_ros.core.outputs import derived_outputs
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.simulation import simulate
 from tether_ros.core.state import Controls
 
@@ -51,6 +52,6 @@ def test_hanging_orbit_rate_makes_the_vertical_tether_a_relative_equilibrium() -
     config = cartmell_config(end2_payload=300.0)
     rate = hanging_orbit_rate(config, CIRCULAR_RADIUS)
     start = state_from_coordinates(CIRCULAR_RADIUS, 0.0, 0.0, rate, 0.0, 0.0)
-    trajectory = simulate(config, start, Controls(), 6000.0, sample_interval=600.0)
+    trajectory = simulate(RigidPlant(config), start, Controls(), 6000.0, sample_interval=600.0)
     assert max(abs(state.psi) for state in trajectory.states) < 1e-9
     assert max(abs(state.r - CIRCULAR_RADIUS) for state in trajectory.states) < 1e-6

@@ -18,6 +18,7 @@ from tether_ros.core.errors import (
 from tether_ros.core.integrator import IntegratorSettings, StepStatus, advance
 from tether_ros.core.kinematics import com_position, com_velocity
 from tether_ros.core.model import ActuatorLimits, Configuration, MotorReaction
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.simulation import simulate
 from tether_ros.core.state import Controls, MotionState, StateLayout
 from tether_ros.core.triggers import AlignmentTrigger, ConditionTrigger, PerigeeTrigger, TimeTrigger
@@ -32,7 +33,7 @@ def axial_config() -> Configuration:
 
 
 def test_a_completed_step_reports_its_counters() -> None:
-    result = advance(cartmell_config(), s4_state(), Controls(motor_torque=5e6), 600.0)
+    result = advance(RigidPlant(cartmell_config()), s4_state(), Controls(motor_torque=5e6), 600.0)
     assert result.status is StepStatus.COMPLETED
     assert result.state.time == pytest.approx(600.0, abs=1e-12)
     assert result.nfev > 12 * result.steps > 0
@@ -41,8 +42,8 @@ def test_a_completed_step_reports_its_counters() -> None:
 
 def test_ten_control_steps_reproduce_one_long_step_with_the_same_held_controls() -> None:
     config = cartmell_config()
-    long = advance(config, s4_state(), Controls(motor_torque=5e6), 1000.0).state
-    chained = simulate(config, s4_state(), Controls(motor_torque=5e6), 1000.0, control_step=100.0)
+    long = advance(RigidPlant(config), s4_state(), Controls(motor_torque=5e6), 1000.0).state
+    chained = simulate(RigidPlant(config), s4_state(), Controls(motor_torque=5e6), 1000.0, control_step=100.0)
     assert chained.control_steps == 10
     layout = StateLayout.of(config)
     np.testing.assert_allclose(layout.pack(chained.final), layout.pack(long), rtol=1e-9, atol=1e-6)
@@ -51,7 +52,9 @@ def test_ten_control_steps_reproduce_one_long_step_with_the_same_held_controls()
 def test_step_stops_exactly_at_the_end_stop_and_never_passes_it() -> None:
     config = axial_config()
     start = hanging_state(config)
-    result = advance(config, start, Controls(axial_force=-500.0), 5000.0, sample_times=np.arange(1.0, 5000.0).tolist())
+    result = advance(
+        RigidPlant(config), start, Controls(axial_force=-500.0), 5000.0, sample_times=np.arange(1.0, 5000.0).tolist()
+    )
     assert result.status is StepStatus.END_STOP
     assert result.end_stop == -1
     assert result.state.z == -Z_MAX
@@ -64,7 +67,7 @@ def test_step_stops_exactly_at_the_end_stop_and_never_passes_it() -> None:
 def test_a_facility_at_the_end_stop_moving_outwards_stops_without_integrating() -> None:
     config = axial_config()
     start = replace(hanging_state(config), z=Z_MAX, z_dot=0.1)
-    result = advance(config, start, Controls(), 10.0)
+    result = advance(RigidPlant(config), start, Controls(), 10.0)
     assert result.status is StepStatus.END_STOP
     assert result.end_stop == 1
     assert result.nfev == 0
@@ -74,21 +77,21 @@ def test_a_facility_at_the_end_stop_moving_outwards_stops_without_integrating() 
 def test_a_facility_at_the_end_stop_moving_inwards_integrates_normally() -> None:
     config = axial_config()
     start = replace(hanging_state(config), z=Z_MAX, z_dot=-1.0)
-    result = advance(config, start, Controls(), 10.0)
+    result = advance(RigidPlant(config), start, Controls(), 10.0)
     assert result.status is StepStatus.COMPLETED
     assert result.state.z < Z_MAX
 
 
 def test_time_trigger_inside_the_step_stops_exactly_at_its_time() -> None:
     trigger = TimeTrigger(time=123.456)
-    result = advance(cartmell_config(), s4_state(), Controls(), 600.0, triggers=[trigger])
+    result = advance(RigidPlant(cartmell_config()), s4_state(), Controls(), 600.0, triggers=[trigger])
     assert result.status is StepStatus.TRIGGERED
     assert result.trigger == trigger
     assert result.state.time == 123.456
 
 
 def test_time_trigger_already_due_fires_without_integrating() -> None:
-    result = advance(cartmell_config(), s4_state(), Controls(), 600.0, triggers=[TimeTrigger(time=0.0)])
+    result = advance(RigidPlant(cartmell_config()), s4_state(), Controls(), 600.0, triggers=[TimeTrigger(time=0.0)])
     assert result.status is StepStatus.TRIGGERED
     assert result.nfev == 0
 
@@ -96,7 +99,7 @@ def test_time_trigger_already_due_fires_without_integrating() -> None:
 def test_perigee_trigger_fires_where_the_com_radial_velocity_vanishes() -> None:
     config = cartmell_config(axial_drive=True, end2_payload=500.0)
     start = replace(s4_state(), psi_dot=0.01)
-    result = advance(config, start, Controls(), 20_000.0, triggers=[PerigeeTrigger(after=0.0)])
+    result = advance(RigidPlant(config), start, Controls(), 20_000.0, triggers=[PerigeeTrigger(after=0.0)])
     assert result.status is StepStatus.TRIGGERED
     position, velocity = com_position(config, result.state), com_velocity(config, result.state)
     radial_velocity = float(position @ velocity) / float(np.linalg.norm(position))
@@ -108,7 +111,7 @@ def test_perigee_trigger_fires_where_the_com_radial_velocity_vanishes() -> None:
 def test_alignment_trigger_stops_with_psi_a_multiple_of_pi(end1_up: bool, multiple: float) -> None:
     start = replace(s4_state(), psi=0.3, psi_dot=0.02)
     trigger = AlignmentTrigger(end1_up=end1_up, after=10.0)
-    result = advance(cartmell_config(), start, Controls(), 2000.0, triggers=[trigger])
+    result = advance(RigidPlant(cartmell_config()), start, Controls(), 2000.0, triggers=[trigger])
     assert result.status is StepStatus.TRIGGERED
     turns = (result.state.psi - multiple * math.pi) / (2.0 * math.pi)
     assert abs(turns - round(turns)) * 2.0 * math.pi < 1e-9
@@ -117,13 +120,15 @@ def test_alignment_trigger_stops_with_psi_a_multiple_of_pi(end1_up: bool, multip
 
 def test_a_trigger_armed_at_its_own_root_waits_for_the_next_one() -> None:
     start = replace(s4_state(), psi=0.0, psi_dot=0.02)
-    result = advance(cartmell_config(), start, Controls(), 2000.0, triggers=[AlignmentTrigger(end1_up=True)])
+    result = advance(
+        RigidPlant(cartmell_config()), start, Controls(), 2000.0, triggers=[AlignmentTrigger(end1_up=True)]
+    )
     assert result.state.psi == pytest.approx(2.0 * math.pi, abs=1e-9)
 
 
 def test_condition_trigger_fires_when_its_function_crosses_zero() -> None:
     trigger = ConditionTrigger(condition=lambda state: state.r - 7_000_000.0, direction=1)
-    result = advance(cartmell_config(), s4_state(), Controls(), 5000.0, triggers=[trigger])
+    result = advance(RigidPlant(cartmell_config()), s4_state(), Controls(), 5000.0, triggers=[trigger])
     assert result.status is StepStatus.TRIGGERED
     assert result.state.r == pytest.approx(7_000_000.0, abs=1e-6)
 
@@ -131,9 +136,9 @@ def test_condition_trigger_fires_when_its_function_crosses_zero() -> None:
 def test_samples_come_from_the_dense_output_at_the_requested_times() -> None:
     config = cartmell_config()
     times = [100.0, 250.0, 599.0]
-    result = advance(config, s4_state(), Controls(), 600.0, sample_times=times)
+    result = advance(RigidPlant(config), s4_state(), Controls(), 600.0, sample_times=times)
     assert [sample.time for sample in result.samples] == times
-    direct = advance(config, s4_state(), Controls(), 250.0).state
+    direct = advance(RigidPlant(config), s4_state(), Controls(), 250.0).state
     assert result.samples[1].r == pytest.approx(direct.r, rel=1e-9)
 
 
@@ -142,12 +147,12 @@ def test_commands_beyond_the_actuator_limits_are_refused() -> None:
     model = replace(limited.model, limits=ActuatorLimits(tau_max=1e6, power_max=1e3, force_max=10.0))
     config = replace(limited, model=model)
     with pytest.raises(ControlLimitError, match="motor_torque"):
-        advance(config, s4_state(), Controls(motor_torque=2e6), 1.0)
+        advance(RigidPlant(config), s4_state(), Controls(motor_torque=2e6), 1.0)
     spinning = replace(s4_state(), psi_dot=0.01)
     with pytest.raises(ControlLimitError, match="power_max"):
-        advance(config, spinning, Controls(motor_torque=1e6), 1.0)
+        advance(RigidPlant(config), spinning, Controls(motor_torque=1e6), 1.0)
     with pytest.raises(ControlLimitError, match="axial_force"):
-        advance(config, s4_state(), Controls(axial_force=11.0), 1.0)
+        advance(RigidPlant(config), s4_state(), Controls(axial_force=11.0), 1.0)
 
 
 @pytest.mark.parametrize(
@@ -167,9 +172,9 @@ def test_bad_integrator_settings_raise_naming_the_setting(changes: dict[str, obj
 
 def test_bad_step_inputs_are_refused() -> None:
     with pytest.raises(StateValueError, match="dt"):
-        advance(cartmell_config(), s4_state(), Controls(), 0.0)
+        advance(RigidPlant(cartmell_config()), s4_state(), Controls(), 0.0)
     with pytest.raises(StateValueError, match="z_dot"):
-        advance(cartmell_config(), replace(s4_state(), z_dot=1.0), Controls(), 1.0)
+        advance(RigidPlant(cartmell_config()), replace(s4_state(), z_dot=1.0), Controls(), 1.0)
     with pytest.raises(StateValueError, match="motor_torque"):
         Controls(motor_torque=math.inf)
     with pytest.raises(TriggerParameterError, match="direction"):
@@ -178,7 +183,7 @@ def test_bad_step_inputs_are_refused() -> None:
 
 def test_implicit_methods_report_jacobian_counters() -> None:
     settings = IntegratorSettings(method="Radau", rtol=1e-8, atol=1e-10)
-    result = advance(cartmell_config(), s4_state(), Controls(), 100.0, settings=settings)
+    result = advance(RigidPlant(cartmell_config()), s4_state(), Controls(), 100.0, settings=settings)
     assert result.status is StepStatus.COMPLETED
     assert result.njev > 0
     assert result.nlu > 0
@@ -188,5 +193,5 @@ def test_a_solver_failure_raises_with_the_time_it_reached() -> None:
     # Dropped from rest, the tether falls through Earth's centre, where gravity is singular.
     falling = MotionState(r=7e6, theta=0.0, psi=0.0, r_dot=0.0, theta_dot=0.0, psi_dot=0.0)
     with pytest.raises(IntegrationFailedError) as error:
-        advance(cartmell_config(), falling, Controls(), 3000.0)
+        advance(RigidPlant(cartmell_config()), falling, Controls(), 3000.0)
     assert 900.0 < error.value.time < 1100.0

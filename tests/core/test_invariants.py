@@ -12,6 +12,7 @@ from scipy.integrate import solve_ivp
 from tether_ros.core.dynamics import angular_momentum, kinetic_energy, potential_energy
 from tether_ros.core.integrator import advance
 from tether_ros.core.model import Configuration, MotorReaction, Outrigger
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.simulation import simulate
 from tether_ros.core.state import Controls, MotionState, StateLayout
 from tether_ros.core.sympy_reference import derive_reference
@@ -33,7 +34,7 @@ def spinning(state: MotionState, spin_rate: float, **changes: float) -> MotionSt
 def test_energy_is_conserved_over_one_day_without_actuation() -> None:
     config = cartmell_config()
     start = spinning(s4_state(), 0.02)
-    trajectory = simulate(config, start, Controls(), ONE_DAY, sample_interval=3600.0)
+    trajectory = simulate(RigidPlant(config), start, Controls(), ONE_DAY, sample_interval=3600.0)
     energies = np.array([total_energy(config, state) for state in trajectory.states])
     assert len(energies) == 25
     assert np.max(np.abs(energies - energies[0])) / abs(energies[0]) < 1e-9
@@ -44,7 +45,7 @@ def test_energy_is_conserved_with_a_free_axial_drive_and_an_outrigger() -> None:
         reaction=MotorReaction.OUTRIGGER, axial_drive=True, end2_payload=300.0, outrigger=OUTRIGGER
     )
     start = spinning(hanging_state(config, psi=0.3), 0.01, z=-2000.0, beta=0.5, beta_dot=0.002)
-    trajectory = simulate(config, start, Controls(), 3000.0, sample_interval=300.0)
+    trajectory = simulate(RigidPlant(config), start, Controls(), 3000.0, sample_interval=300.0)
     energies = np.array([total_energy(config, state) for state in trajectory.states])
     assert np.max(np.abs(energies - energies[0])) / abs(energies[0]) < 1e-9
 
@@ -56,7 +57,7 @@ def test_energy_change_equals_the_work_of_both_actuators(reaction: MotorReaction
     # Short, because a free axial drive is unstable on a spinning tether (the bead test below).
     start = spinning(hanging_state(config), 0.02, z=-1000.0)
     controls = Controls(motor_torque=25e6, axial_force=2000.0)
-    final = advance(config, start, controls, 100.0).state
+    final = advance(RigidPlant(config), start, controls, 100.0).state
     gained = total_energy(config, final) - total_energy(config, start)
     assert final.motor_work > 1e7
     assert abs(final.axial_work) > 1e6
@@ -68,7 +69,7 @@ def test_angular_momentum_is_conserved_when_the_reaction_stays_in_the_system(rea
     outrigger = OUTRIGGER if reaction is MotorReaction.OUTRIGGER else None
     config = cartmell_config(reaction=reaction, axial_drive=True, end2_payload=500.0, outrigger=outrigger)
     start = spinning(s4_state(), 0.02, z=-1000.0)
-    final = advance(config, start, Controls(motor_torque=25e6, axial_force=1000.0), 100.0).state
+    final = advance(RigidPlant(config), start, Controls(motor_torque=25e6, axial_force=1000.0), 100.0).state
     assert final.motor_work > 1e7
     initial_momentum = angular_momentum(config, start)
     assert abs(angular_momentum(config, final) - initial_momentum) / initial_momentum < 1e-10
@@ -78,7 +79,7 @@ def test_angular_momentum_grows_by_the_torque_impulse_with_inertial_reaction() -
     config = cartmell_config(reaction=MotorReaction.INERTIAL)
     start = s4_state()
     torque, duration = 5e6, 6000.0
-    final = advance(config, start, Controls(motor_torque=torque), duration).state
+    final = advance(RigidPlant(config), start, Controls(motor_torque=torque), duration).state
     initial_momentum = angular_momentum(config, start)
     change = angular_momentum(config, final) - initial_momentum
     assert change == pytest.approx(torque * duration, rel=1e-7)
@@ -94,7 +95,7 @@ def test_symmetric_rigid_tether_is_the_three_coordinate_model() -> None:
     assert layout.coordinate_count == 3
     duration = 20_000.0
     expected = solve_ivp(reference, (0.0, duration), layout.pack(start), method="DOP853", rtol=1e-10, atol=1e-12)
-    got = layout.pack(advance(config, start, controls, duration).state)
+    got = layout.pack(advance(RigidPlant(config), start, controls, duration).state)
     np.testing.assert_allclose(got, expected.y[:, -1], rtol=1e-8)
 
 
@@ -102,7 +103,7 @@ def test_unforced_axial_drive_is_a_bead_on_a_spinning_rod() -> None:
     config = cartmell_config(axial_drive=True)
     spin_rate = 0.05
     start = spinning(hanging_state(config), spin_rate, z=100.0)
-    trajectory = simulate(config, start, Controls(), 100.0, sample_interval=10.0)
+    trajectory = simulate(RigidPlant(config), start, Controls(), 100.0, sample_interval=10.0)
     times, offsets = trajectory.series("time"), trajectory.series("z")
     assert np.all(np.diff(offsets) > 0.0)
     # z = z0 cosh(lambda t): after a few e-folds the log-slope is the growth rate.
@@ -116,7 +117,7 @@ def test_small_libration_period_is_two_pi_over_root_three_times_the_orbital_rate
     start = hanging_state(config, psi=0.01)
     orbital_rate = start.theta_dot
     expected = 2.0 * math.pi / (math.sqrt(3.0) * orbital_rate)
-    trajectory = simulate(config, start, Controls(), 3.2 * expected, sample_interval=5.0)
+    trajectory = simulate(RigidPlant(config), start, Controls(), 3.2 * expected, sample_interval=5.0)
     times, angles = trajectory.series("time"), trajectory.series("psi")
     crossing = np.nonzero(np.diff(np.sign(angles)) != 0)[0]
     roots = times[crossing] - angles[crossing] * (times[crossing + 1] - times[crossing]) / (

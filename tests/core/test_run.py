@@ -41,7 +41,7 @@ def test_an_event_inside_a_step_is_applied_at_its_own_time() -> None:
     assert event.time == pytest.approx(7.25, abs=EVENT_TIME_TOLERANCE_S)
     assert event.end2_mass_after == pytest.approx(500.0, rel=1e-15)
     assert run.event_count == 1
-    assert run.configuration.end2.mass == pytest.approx(500.0, rel=1e-15)
+    assert run.outputs().end2_mass == pytest.approx(500.0, rel=1e-15)
 
 
 def test_events_of_one_group_arriving_as_separate_requests_are_applied_together() -> None:

@@ -15,6 +15,7 @@ from tether_ros.core.dynamics import kinetic_energy, potential_energy
 from tether_ros.core.integrator import advance
 from tether_ros.core.model import Configuration
 from tether_ros.core.outputs import derived_outputs
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.simulation import simulate
 from tether_ros.core.state import Controls, MotionState
 
@@ -30,7 +31,7 @@ def energies(config: Configuration, state: MotionState) -> tuple[float, float, f
 
 def test_s1_hanging_tether_energies_are_the_published_ones_and_constant() -> None:
     config = cartmell_config()
-    trajectory = simulate(config, hanging_state(config), Controls(), 7500.0, sample_interval=500.0)
+    trajectory = simulate(RigidPlant(config), hanging_state(config), Controls(), 7500.0, sample_interval=500.0)
     values = np.array([energies(config, state) for state in trajectory.states])
     # Published: T ~ 380 GJ, U ~ -760 GJ, E ~ -380 GJ (002 section IV.A), read to about 1 %.
     assert values[0, 0] == pytest.approx(380 * GJ, rel=0.01)
@@ -42,7 +43,9 @@ def test_s1_hanging_tether_energies_are_the_published_ones_and_constant() -> Non
 
 def test_s2_librating_tether_exchanges_energy_and_keeps_the_total() -> None:
     config = cartmell_config()
-    trajectory = simulate(config, hanging_state(config, psi=-0.9), Controls(), 7500.0, sample_interval=100.0)
+    trajectory = simulate(
+        RigidPlant(config), hanging_state(config, psi=-0.9), Controls(), 7500.0, sample_interval=100.0
+    )
     values = np.array([energies(config, state) for state in trajectory.states])
     kinetic_swing = values[:, 0].max() - values[:, 0].min()
     assert kinetic_swing > 1e-3 * GJ
@@ -56,7 +59,7 @@ def test_s2_librating_tether_exchanges_energy_and_keeps_the_total() -> None:
 def test_s3_motorised_circular_energy_rises_by_the_motor_work() -> None:
     config = cartmell_config()
     start = hanging_state(config)
-    trajectory = simulate(config, start, Controls(motor_torque=25e6), 7500.0, sample_interval=250.0)
+    trajectory = simulate(RigidPlant(config), start, Controls(motor_torque=25e6), 7500.0, sample_interval=250.0)
     assert np.all(np.diff(trajectory.series("psi_dot")) > 0.0)
     gained = energies(config, trajectory.final)[2] - energies(config, start)[2]
     assert abs(gained - trajectory.final.motor_work) / abs(energies(config, start)[2]) < 1e-10
@@ -68,7 +71,7 @@ def test_s3_motorised_circular_energy_rises_by_the_motor_work() -> None:
 def test_s4_elliptical_spin_up_over_24_hours_matches_the_published_figures() -> None:
     config = cartmell_config()
     controls = Controls(motor_torque=5e6)
-    trajectory = simulate(config, s4_state(), controls, 86_400.0, sample_interval=200.0)
+    trajectory = simulate(RigidPlant(config), s4_state(), controls, 86_400.0, sample_interval=200.0)
     final = trajectory.final
     outputs = [derived_outputs(config, state, controls) for state in trajectory.states]
     radii = trajectory.series("r")
@@ -89,7 +92,7 @@ def test_s4_elliptical_spin_up_over_24_hours_matches_the_published_figures() -> 
 def test_s5_motorised_elliptical_energy_rises_about_4_gj_in_12000_s() -> None:
     config = cartmell_config()
     start = s4_state()
-    final = advance(config, start, Controls(motor_torque=25e6), 12_000.0).state
+    final = advance(RigidPlant(config), start, Controls(motor_torque=25e6), 12_000.0).state
     gained = energies(config, final)[2] - energies(config, start)[2]
     assert abs(gained - final.motor_work) / abs(energies(config, start)[2]) < 1e-10
     # Published "approximately 4 GJ over around 12,000 s" (002 Fig. 7f): within 15 %.
@@ -100,7 +103,7 @@ def test_s11_small_libration_period_on_the_circular_orbit() -> None:
     config = cartmell_config()
     start = hanging_state(config, psi=0.01)
     expected = 2.0 * math.pi / (math.sqrt(3.0) * start.theta_dot)
-    trajectory = simulate(config, start, Controls(), 2.2 * expected, sample_interval=2.0)
+    trajectory = simulate(RigidPlant(config), start, Controls(), 2.2 * expected, sample_interval=2.0)
     times, angles = trajectory.series("time"), trajectory.series("psi")
     maxima = [k for k in range(1, len(angles) - 1) if angles[k - 1] < angles[k] >= angles[k + 1]]
     assert len(maxima) >= 2

@@ -42,7 +42,7 @@ from tether_ros.core.kinematics import (
 from tether_ros.core.model import Configuration, EndBody
 from tether_ros.core.orbits import OrbitElements, elements_from_state
 from tether_ros.core.released import ReleasedBody
-from tether_ros.core.state import MotionState, StateLayout
+from tether_ros.core.state import COORDINATES, RATES, MotionState, StateLayout
 from tether_ros.core.tether import FloatArray
 from tether_ros.core.velocities import PayloadVelocity, payload_velocity
 
@@ -161,11 +161,10 @@ class EventOutcome:
     released: tuple[ReleasedBody, ...] = ()
 
 
-RATE_NAMES = ("r_dot", "theta_dot", "psi_dot", "z_dot", "beta_dot")
 SPIN_ROW = np.array([0.0, 1.0, 1.0, 0.0, 0.0])
 """``phi' = SPIN_ROW . qdot``: the rate the end bodies' spin inertia turns at."""
-Z_INDEX = 3
-"""Index of z in (R, theta, psi, z, beta)."""
+Z_INDEX = COORDINATES.index("z")
+"""Index of z in :data:`~tether_ros.core.state.COORDINATES`."""
 
 
 def solve_mass_matrix(matrix: FloatArray, rhs: FloatArray) -> FloatArray:
@@ -225,7 +224,7 @@ class _Arrival:
 
 def _full(active: list[int], rates: FloatArray) -> FloatArray:
     """Rates of all five coordinates from those of the active ones (held ones 0)."""
-    full = np.zeros(len(RATE_NAMES))
+    full = np.zeros(len(RATES))
     full[active] = rates
     return full
 
@@ -233,7 +232,7 @@ def _full(active: list[int], rates: FloatArray) -> FloatArray:
 def _with_rates(state: MotionState, config: Configuration, rates: FloatArray) -> MotionState:
     """``state`` with the active coordinates' rates replaced."""
     active = StateLayout.of(config).active_indices
-    changes = {RATE_NAMES[index]: rate for index, rate in zip(active, rates.tolist(), strict=True)}
+    changes = {RATES[index]: rate for index, rate in zip(active, rates.tolist(), strict=True)}
     return replace(state, **changes)
 
 

@@ -1,59 +1,96 @@
-"""Stepping API for a control loop: advance one zero-order-hold step with scipy's ``solve_ivp``.
+"""The one integration driver: scipy ``OdeSolver`` legs over a plant, control step by control step.
 
-A step ends at its full length, at an axial end stop (``|z| = z_max``, never integrated past), or at
-the first trigger. Root-located events use solve_ivp's terminal events on its dense output, so their
-instants are exact to rounding. :func:`simulate` chains steps for tests and the headless runner.
+A :class:`Leg` is one solver of the settings' method with the controls held, watching the plant's end
+stops and the pending root triggers at the end of each natural step with solve_ivp's test for terminal
+events. It is driven in one of two ways:
+
+- carried (:meth:`Leg.reach`): across control-step boundaries while the plant, the controls and the
+  triggers stay the same, each boundary state taken from the dense output of the natural step that spans
+  it, steps capped at the control step (without the cap DOP853 accepted a 22 s step in S9, whose spin
+  period is 27 s, and missed an energy error of 1e-7). A run with open-loop controls and no events is then
+  integrated exactly as one ``solve_ivp`` call over its duration, sampled at the boundaries. A carried leg
+  does not locate: a step that crosses a stop or fires a trigger hands the control step back;
+- located (:meth:`Leg.locate`): from a state to a bound, the first stop or trigger found on the dense
+  output to rounding (brentq, as solve_ivp does), so that :func:`advance` reproduces ``solve_ivp`` with
+  terminal events bit for bit.
+
+:class:`Stepper` holds the carried leg of a run and restarts it on new controls, a new plant (an event)
+or new triggers; :func:`advance` integrates one control step with fresh legs.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Any, Generic
 
-from scipy.integrate import solve_ivp
+import numpy as np
+from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
+from scipy.optimize import brentq
 
 from tether_ros.core.checks import require_finite, require_positive
-from tether_ros.core.dynamics import EquationsOfMotion, accelerations, motor_rate
-from tether_ros.core.errors import (
-    ControlLimitError,
-    IntegrationFailedError,
-    IntegratorSettingsError,
-    StateValueError,
-)
-from tether_ros.core.model import Configuration
-from tether_ros.core.state import Controls, MotionState, StateLayout
+from tether_ros.core.errors import IntegrationFailedError, IntegratorSettingsError, StateValueError
+from tether_ros.core.plant import EndStop, Plant, StateLayout, StateT
+from tether_ros.core.state import Controls
 from tether_ros.core.tether import FloatArray
 from tether_ros.core.triggers import RootTrigger, TimeTrigger, Trigger, arming_time, trigger_condition
 
-METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
-"""solve_ivp methods accepted by :class:`IntegratorSettings`."""
+SOLVERS: dict[str, type[OdeSolver]] = {
+    "DOP853": DOP853,
+    "RK45": RK45,
+    "RK23": RK23,
+    "Radau": Radau,
+    "BDF": BDF,
+    "LSODA": LSODA,
+}
+"""The integrator methods: scipy's solver class for each name a scenario may give."""
+METHODS = tuple(SOLVERS)
 
-LIMIT_SLACK = 1e-12
-"""Relative slack on actuator limits, so a command clipped exactly to a limit is accepted."""
+EVENT_TOLERANCE = 4.0 * float(np.finfo(float).eps)
+"""brentq's xtol and rtol on an event root: solve_ivp's, so located events agree with it to the bit."""
+
+TIME_RESOLUTION_S = 1e-9
+"""s; a step whose remaining length is below this is complete (simulation time is kept in ns)."""
 
 
 @dataclass(frozen=True)
 class IntegratorSettings:
-    """solve_ivp method and tolerances."""
+    """Solver method and tolerances."""
 
     method: str = "DOP853"
     rtol: float = 1e-10
     atol: float = 1e-12
-    """Absolute tolerance, the same for every component of the state vector (SI units)."""
+    """Absolute tolerance of every component of the state vector not in ``component_atol`` (SI units)."""
     max_step: float = math.inf
     """s, largest integrator step."""
+    component_atol: Mapping[str, float] = field(default_factory=dict, hash=False)
+    """Absolute tolerances of single components, by their names in the plant's layout."""
 
     def __post_init__(self) -> None:
-        if self.method not in METHODS:
+        if self.method not in SOLVERS:
             raise IntegratorSettingsError("integrator.method", self.method, f"must be one of {', '.join(METHODS)}")
         require_positive("integrator.rtol", self.rtol, IntegratorSettingsError)
         if self.rtol >= 1.0:
             raise IntegratorSettingsError("integrator.rtol", self.rtol, "must be < 1")
         require_positive("integrator.atol", self.atol, IntegratorSettingsError)
+        for name, value in self.component_atol.items():
+            require_positive(f"integrator.component_atol.{name}", value, IntegratorSettingsError)
         if not self.max_step > 0.0:
             raise IntegratorSettingsError("integrator.max_step", self.max_step, "must be > 0 (inf for unlimited)")
+
+    def absolute_tolerance(self, layout: StateLayout[Any]) -> float | FloatArray:
+        """``atol`` for the solver: the scalar, or one per component of ``layout`` when some are given."""
+        if not self.component_atol:
+            return self.atol
+        tolerances = np.full(layout.size, self.atol)
+        for name, value in self.component_atol.items():
+            try:
+                tolerances[layout.index(name)] = value
+            except ValueError as error:
+                raise IntegratorSettingsError(f"integrator.component_atol.{name}", value, str(error)) from None
+        return tolerances
 
 
 class StepStatus(StrEnum):
@@ -62,16 +99,16 @@ class StepStatus(StrEnum):
     COMPLETED = "completed"
     """The full step length was integrated."""
     END_STOP = "end_stop"
-    """The facility reached an axial end stop moving outwards."""
+    """The plant reached an end stop moving outwards."""
     TRIGGERED = "triggered"
     """A trigger's condition was met; ``StepResult.trigger`` says which."""
 
 
 @dataclass(frozen=True)
-class StepResult:
-    """Outcome of :func:`advance`."""
+class StepResult(Generic[StateT]):
+    """Outcome of :func:`advance` or :meth:`Stepper.step`."""
 
-    state: MotionState
+    state: StateT
     status: StepStatus
     nfev: int
     """Right-hand-side evaluations."""
@@ -82,10 +119,10 @@ class StepResult:
     steps: int
     """Accepted integrator steps."""
     end_stop: int = 0
-    """+1 (z = +z_max) or -1 (z = -z_max) for an END_STOP, else 0."""
+    """+1 (the upper bound) or -1 (the lower bound) for an END_STOP, else 0."""
     trigger: Trigger | None = None
     """The trigger that ended the step."""
-    samples: tuple[MotionState, ...] = field(default=(), repr=False)
+    samples: tuple[StateT, ...] = field(default=(), repr=False)
     """States at the requested sample times inside the step, from the dense output."""
 
 
@@ -96,98 +133,225 @@ class _Counters:
     nlu: int = 0
     steps: int = 0
 
-
-def check_controls(config: Configuration, state: MotionState, controls: Controls) -> None:
-    """Refuse commands beyond the actuator limits (torque, power at the present rotor rate, force)."""
-    limits = config.model.limits
-    torque = abs(controls.motor_torque)
-    if torque > limits.tau_max * (1.0 + LIMIT_SLACK):
-        raise ControlLimitError("controls.motor_torque", controls.motor_torque, f"|tau| > tau_max = {limits.tau_max}")
-    if limits.power_max is not None:
-        power = torque * abs(motor_rate(config, state))
-        if power > limits.power_max * (1.0 + LIMIT_SLACK):
-            raise ControlLimitError(
-                "controls.motor_torque", controls.motor_torque, f"motor power {power} W > power_max"
-            )
-    if abs(controls.axial_force) > limits.force_max * (1.0 + LIMIT_SLACK):
-        raise ControlLimitError("controls.axial_force", controls.axial_force, f"|F_z| > force_max = {limits.force_max}")
-
-
-def _end_stop_now(config: Configuration, state: MotionState, controls: Controls) -> int:
-    """+1 or -1 when the facility is at (or beyond) an end stop and would move further out, else 0."""
-    z_max = config.model.limits.z_max
-    if not config.model.axial_drive or z_max is None or abs(state.z) < z_max:
-        return 0
-    side = 1 if state.z > 0.0 else -1
-    outward_rate = side * state.z_dot
-    if outward_rate > 0.0:
-        return side
-    if outward_rate == 0.0 and side * accelerations(config, controls, state)[3] > 0.0:
-        return side
-    return 0
+    def add(self, other: _Counters) -> None:
+        self.nfev += other.nfev
+        self.njev += other.njev
+        self.nlu += other.nlu
+        self.steps += other.steps
 
 
 EventFunction = Callable[[float, FloatArray], float]
 
 
-def _event(function: EventFunction, direction: int) -> EventFunction:
-    function.terminal = True  # type: ignore[attr-defined]
-    function.direction = direction  # type: ignore[attr-defined]
-    return function
+@dataclass(frozen=True)
+class _Watch:
+    """A terminal event of a leg: an end stop or a root trigger."""
+
+    function: EventFunction
+    direction: int
+    armed_at: float
+    stop: EndStop | None = None
+    trigger: RootTrigger | None = None
 
 
-def _end_stop_events(config: Configuration) -> list[tuple[int, EventFunction]]:
-    z_max = config.model.limits.z_max
-    if not config.model.axial_drive or z_max is None:
-        return []
-    return [
-        (1, _event(lambda _t, y: float(y[3]) - z_max, 1)),
-        (-1, _event(lambda _t, y: float(y[3]) + z_max, -1)),
-    ]
+@dataclass(frozen=True)
+class _Hit:
+    """The first watch located inside a step."""
+
+    time: float
+    vector: FloatArray
+    watch: _Watch
 
 
-def _trigger_event(
-    trigger: RootTrigger, config: Configuration, layout: StateLayout, held: MotionState
+def _sign_change(before: float, after: float, direction: int) -> bool:
+    """solve_ivp's test for a terminal event over a step: zero counts, ``direction`` 0 means either way."""
+    rising = before <= 0.0 <= after
+    falling = before >= 0.0 >= after
+    return (rising and direction >= 0) or (falling and direction <= 0)
+
+
+def _stop_function(index: int, stop: EndStop) -> EventFunction:
+    value = stop.side * stop.bound
+    return lambda _t, y: float(y[index]) - value
+
+
+def _trigger_function(
+    trigger: RootTrigger, plant: Plant[StateT], layout: StateLayout[StateT], held: StateT
 ) -> EventFunction:
-    condition, direction = trigger_condition(trigger, config)
-    return _event(lambda t, y: condition(layout.unpack(t, y, held)), direction)
+    condition, _ = trigger_condition(trigger, plant)
+    return lambda t, y: condition(layout.unpack(t, y, held))
 
 
-def _settings_arguments(settings: IntegratorSettings) -> dict[str, object]:
-    return {"method": settings.method, "rtol": settings.rtol, "atol": settings.atol, "max_step": settings.max_step}
+class Leg(Generic[StateT]):
+    """One solver from ``state`` to ``t_bound`` with ``controls`` held, watching stops and ``triggers``.
+
+    ``max_step`` (s) bounds the solver's steps on top of ``settings.max_step``.
+    """
+
+    def __init__(
+        self,
+        plant: Plant[StateT],
+        state: StateT,
+        controls: Controls,
+        settings: IntegratorSettings,
+        t_bound: float,
+        *,
+        max_step: float = math.inf,
+        first_step: float | None = None,
+        triggers: Sequence[RootTrigger] = (),
+    ) -> None:
+        self.plant = plant
+        self.controls = controls
+        self.triggers = tuple(triggers)
+        layout = plant.layout
+        self._layout = layout
+        self._held = state
+        vector = layout.pack(state)
+        watches = [
+            _Watch(_stop_function(layout.index(stop.component), stop), stop.side, -math.inf, stop=stop)
+            for stop in plant.end_stops
+        ]
+        for trigger in self.triggers:
+            _, direction = trigger_condition(trigger, plant)
+            function = _trigger_function(trigger, plant, layout, state)
+            watches.append(_Watch(function, direction, arming_time(trigger), trigger=trigger))
+        self._watches = watches
+        self._values = [watch.function(state.time, vector) for watch in watches]
+        """Each watch's function at the solver's present time."""
+        self._solver = SOLVERS[settings.method](
+            plant.equations(controls, state),
+            state.time,
+            vector,
+            t_bound,
+            rtol=settings.rtol,
+            atol=settings.absolute_tolerance(layout),
+            max_step=min(settings.max_step, max_step),
+            first_step=first_step,
+        )
+        self._dense: Callable[[float], FloatArray] | None = None
+        self.steps = 0
+
+    @property
+    def step_size(self) -> float | None:
+        """s, the size of the solver's last step (None before the first)."""
+        size = self._solver.step_size
+        return None if size is None else float(size)
+
+    @property
+    def counters(self) -> _Counters:
+        solver = self._solver
+        return _Counters(int(solver.nfev), int(solver.njev), int(solver.nlu), self.steps)
+
+    @property
+    def nfev(self) -> int:
+        """Right-hand-side evaluations so far."""
+        return int(self._solver.nfev)
+
+    def _step(self) -> list[_Watch]:
+        """One natural step; the watches armed inside it, or armed and changing sign over it."""
+        solver = self._solver
+        t_before = float(solver.t)
+        message = solver.step()
+        if solver.status == "failed":
+            raise IntegrationFailedError(str(message), float(solver.t))
+        self.steps += 1
+        self._dense = None
+        t_after = float(solver.t)
+        fired = []
+        for index, watch in enumerate(self._watches):
+            before, after = self._values[index], watch.function(t_after, solver.y)
+            self._values[index] = after
+            if watch.armed_at > t_after:
+                continue
+            if watch.armed_at > t_before or _sign_change(before, after, watch.direction):
+                fired.append(watch)
+        return fired
+
+    def _dense_output(self) -> Callable[[float], FloatArray]:
+        if self._dense is None:
+            self._dense = self._solver.dense_output()
+        return self._dense
+
+    def _state(self, time: float, vector: FloatArray) -> StateT:
+        return self._layout.unpack(time, vector, self._held)
+
+    def reach(self, end: float) -> StateT | None:
+        """The state at ``end`` (no earlier than the previous call's), or None where the leg must hand over.
+
+        None means a solver step reaching ``end`` crosses a stop or fires a watched trigger (possibly after
+        ``end``); the leg is then spent and the caller locates from the previous boundary.
+        """
+        solver = self._solver
+        while solver.t < end:
+            if self._step():
+                return None
+        vector: FloatArray = solver.y if solver.t == end else self._dense_output()(end)
+        return self._state(end, vector)
+
+    def locate(self, sample_times: Sequence[float] = ()) -> tuple[_Hit | None, list[StateT]]:
+        """Integrate to the bound, or to the first watch (all armed) located to rounding; samples on the way."""
+        solver = self._solver
+        wanted = list(sample_times)
+        samples: list[StateT] = []
+        while solver.status == "running":
+            t_before = float(solver.t)
+            fired = self._step()
+            hit = self._first_root(fired, t_before) if fired else None
+            reached = float(solver.t) if hit is None else hit.time
+            while wanted and wanted[0] <= reached:
+                time = wanted.pop(0)
+                samples.append(self._state(time, self._dense_output()(time)))
+            if hit is not None:
+                return hit, samples
+        return None, samples
+
+    def _first_root(self, fired: Sequence[_Watch], t_before: float) -> _Hit:
+        """The earliest root among ``fired`` in the last step (the first watch on a tie), as solve_ivp finds it."""
+        dense = self._dense_output()
+        t_after = float(self._solver.t)
+        roots = [
+            (float(brentq(lambda t, w=watch: w.function(t, dense(t)), t_before, t_after,
+                          xtol=EVENT_TOLERANCE, rtol=EVENT_TOLERANCE)), index)
+            for index, watch in enumerate(fired)
+        ]  # fmt: skip
+        time, index = min(roots)
+        return _Hit(time, dense(time), fired[index])
+
+    def at_stop(self, hit: _Hit) -> StateT:
+        """The state at a located stop, exactly on its bound (the root is exact to rounding)."""
+        stop = hit.watch.stop
+        assert stop is not None
+        vector = hit.vector.copy()
+        vector[self._layout.index(stop.component)] = stop.side * stop.bound
+        return self._state(hit.time, vector)
 
 
 def advance(
-    config: Configuration,
-    state: MotionState,
+    plant: Plant[StateT],
+    state: StateT,
     controls: Controls,
     dt: float,
     *,
     settings: IntegratorSettings | None = None,
     triggers: Sequence[Trigger] = (),
     sample_times: Sequence[float] = (),
-) -> StepResult:
-    """Integrate one control step of length ``dt`` with ``controls`` held constant.
+) -> StepResult[StateT]:
+    """Integrate one control step of length ``dt`` with ``controls`` held, with fresh located legs.
 
-    Stops early, exactly at the instant, at an axial end stop (status END_STOP) or at the first
-    trigger (status TRIGGERED; a :class:`TimeTrigger` whose time has come fires without integrating).
-    ``sample_times`` inside the step are returned as ``samples``.
+    Stops early, exactly at the instant, at an end stop (status END_STOP) or at the first trigger (status
+    TRIGGERED; a :class:`TimeTrigger` whose time has come fires without integrating). A new leg starts at
+    every arming time of a root trigger inside the step. ``sample_times`` inside the step are returned as
+    ``samples``.
     """
     settings = settings or IntegratorSettings()
     require_positive("dt", dt, StateValueError)
-    check_controls(config, state, controls)
-    layout = StateLayout.of(config)
-    layout.check(state)
+    plant.check_controls(state, controls)
     start = state.time
     counters = _Counters()
 
     def result(
-        final: MotionState,
-        status: StepStatus,
-        samples: list[MotionState],
-        end_stop: int = 0,
-        trigger: Trigger | None = None,
-    ) -> StepResult:
+        final: StateT, status: StepStatus, samples: list[StateT], end_stop: int = 0, trigger: Trigger | None = None
+    ) -> StepResult[StateT]:
         return StepResult(
             final, status, counters.nfev, counters.njev, counters.nlu, counters.steps, end_stop, trigger, tuple(samples)
         )
@@ -195,9 +359,9 @@ def advance(
     timed = sorted((t for t in triggers if isinstance(t, TimeTrigger)), key=lambda t: t.time)
     if timed and timed[0].time <= start:
         return result(state, StepStatus.TRIGGERED, [], trigger=timed[0])
-    side = _end_stop_now(config, state, controls)
-    if side:
-        return result(state, StepStatus.END_STOP, [], end_stop=side)
+    stop = plant.end_stop_now(state, controls)
+    if stop is not None:
+        return result(state, StepStatus.END_STOP, [], end_stop=stop.side)
 
     end = start + dt
     due = [t for t in timed if t.time <= end]
@@ -205,48 +369,126 @@ def advance(
         end = due[0].time
     rooted = [t for t in triggers if not isinstance(t, TimeTrigger)]
     boundaries = sorted({arming_time(t) for t in rooted if start < arming_time(t) < end} | {end})
-    equations = EquationsOfMotion(config, controls, state.z)
-    stop_events = _end_stop_events(config)
     wanted = sorted(require_finite("sample_times", t, StateValueError) for t in sample_times)
-    samples: list[MotionState] = []
-    vector = layout.pack(state)
-    segment_start = start
-    for segment_end in boundaries:
-        armed = [t for t in rooted if arming_time(t) <= segment_start]
-        events = [function for _, function in stop_events]
-        events += [_trigger_event(t, config, layout, state) for t in armed]
-        in_segment = [t for t in wanted if segment_start < t <= segment_end]
-        solution = solve_ivp(
-            equations,
-            (segment_start, segment_end),
-            vector,
-            events=events or None,
-            dense_output=bool(in_segment),
-            **_settings_arguments(settings),
-        )
-        counters.nfev += int(solution.nfev)
-        counters.njev += int(solution.njev)
-        counters.nlu += int(solution.nlu)
-        counters.steps += len(solution.t) - 1
-        if solution.status == -1:
-            raise IntegrationFailedError(str(solution.message), float(solution.t[-1]))
-        reached = float(solution.t[-1])
-        samples.extend(layout.unpack(t, solution.sol(t), state) for t in in_segment if t <= reached)
-        if solution.status == 1:
-            hit = min((float(times[0]), index) for index, times in enumerate(solution.t_events) if len(times))
-            event_time, index = hit
-            final = layout.unpack(event_time, solution.y_events[index][0], state)
-            if index < len(stop_events):
-                stop_side = stop_events[index][0]
-                z_max = config.model.limits.z_max
-                assert z_max is not None  # stop events exist only with end stops
-                # The root is exact to rounding; report the contact at exactly the stop.
-                snapped = replace(final, z=stop_side * z_max)
-                return result(snapped, StepStatus.END_STOP, samples, end_stop=stop_side)
-            return result(final, StepStatus.TRIGGERED, samples, trigger=armed[index - len(stop_events)])
-        vector = solution.y[:, -1]
-        segment_start = segment_end
-    final = layout.unpack(end, vector, state)
+    samples: list[StateT] = []
+    leg_start = state
+    for leg_end in boundaries:
+        armed = [t for t in rooted if arming_time(t) <= leg_start.time]
+        leg = Leg(plant, leg_start, controls, settings, leg_end, triggers=armed)
+        hit, sampled = leg.locate([t for t in wanted if leg_start.time < t <= leg_end])
+        counters.add(leg.counters)
+        samples.extend(sampled)
+        if hit is not None:
+            if hit.watch.stop is not None:
+                return result(leg.at_stop(hit), StepStatus.END_STOP, samples, end_stop=hit.watch.stop.side)
+            return result(leg._state(hit.time, hit.vector), StepStatus.TRIGGERED, samples, trigger=hit.watch.trigger)
+        leg_start = leg._state(leg_end, leg._solver.y)
     if due:
-        return result(final, StepStatus.TRIGGERED, samples, trigger=due[0])
-    return result(final, StepStatus.COMPLETED, samples)
+        return result(leg_start, StepStatus.TRIGGERED, samples, trigger=due[0])
+    return result(leg_start, StepStatus.COMPLETED, samples)
+
+
+class Stepper(Generic[StateT]):
+    """The control steps of one run: a leg carried across boundaries while nothing changes, else located legs.
+
+    ``control_step`` caps the carried leg's steps and ``end`` (s) is where it is bounded, the run's end.
+    With ``carry`` False every control step is integrated with :func:`advance` afresh.
+    """
+
+    def __init__(self, settings: IntegratorSettings, control_step: float, end: float, carry: bool = True) -> None:
+        self.settings = settings
+        self.control_step = control_step
+        self.end = end
+        self.carry = carry
+        self.leg: Leg[StateT] | None = None
+        """The carried leg, None after a hand-over or where none can be carried."""
+
+    def step(
+        self,
+        plant: Plant[StateT],
+        state: StateT,
+        controls: Controls,
+        target: float,
+        triggers: Sequence[Trigger] = (),
+        *,
+        resume: bool = False,
+        sample_times: Sequence[float] = (),
+    ) -> StepResult[StateT]:
+        """Integrate from ``state`` to ``target`` (s) with ``controls`` held, or to the first stop or trigger.
+
+        ``resume`` continues a control step after an event applied inside it (located legs to its end).
+        """
+        counters = _Counters()
+        if not resume:
+            carried, spent = self._carry(plant, state, controls, target, triggers, sample_times)
+            counters.add(spent)
+            if carried is not None:
+                samples, final = carried[:-1], carried[-1]
+                return StepResult(final, StepStatus.COMPLETED, counters.nfev, counters.njev, counters.nlu,
+                                  counters.steps, samples=tuple(samples))  # fmt: skip
+        samples = []
+        while True:
+            remaining = target - state.time
+            if remaining < TIME_RESOLUTION_S and not _due(triggers, state.time):
+                return StepResult(state, StepStatus.COMPLETED, counters.nfev, counters.njev, counters.nlu,
+                                  counters.steps, samples=tuple(samples))  # fmt: skip
+            inside = [t for t in sample_times if state.time < t < target]
+            result = advance(plant, state, controls, max(remaining, TIME_RESOLUTION_S), settings=self.settings,
+                             triggers=triggers, sample_times=inside)  # fmt: skip
+            counters.add(_Counters(result.nfev, result.njev, result.nlu, result.steps))
+            samples.extend(result.samples)
+            if result.status is not StepStatus.COMPLETED:
+                return StepResult(result.state, result.status, counters.nfev, counters.njev, counters.nlu,
+                                  counters.steps, result.end_stop, result.trigger, tuple(samples))  # fmt: skip
+            state = result.state
+
+    def _carry(
+        self,
+        plant: Plant[StateT],
+        state: StateT,
+        controls: Controls,
+        target: float,
+        triggers: Sequence[Trigger],
+        sample_times: Sequence[float],
+    ) -> tuple[list[StateT] | None, _Counters]:
+        """The samples and the state at ``target`` from the carried leg (None: it hands over), and its cost.
+
+        The leg goes on while the controls, the plant and the pending root triggers are those it was started
+        with and no time trigger falls before ``target``; otherwise a new one starts here, or none.
+        """
+        timed = [trigger for trigger in triggers if isinstance(trigger, TimeTrigger)]
+        if not self.carry or any(trigger.time <= target for trigger in timed):
+            self.leg = None
+            return None, _Counters()
+        roots = tuple(trigger for trigger in triggers if not isinstance(trigger, TimeTrigger))
+        leg = self.leg
+        if leg is None or leg.controls != controls or leg.plant is not plant or leg.triggers != roots:
+            plant.check_controls(state, controls)
+            # A new command changes the forces a little: the last step size is a better start than the
+            # solver's own guess, which costs two evaluations and usually starts far too small.
+            last_step = None if leg is None else leg.step_size
+            first_step = None if last_step is None else min(last_step, self.end - state.time)
+            leg = Leg(plant, state, controls, self.settings, self.end, max_step=self.control_step,
+                      first_step=first_step, triggers=roots)  # fmt: skip
+        before = leg.counters
+        reached: list[StateT] = []
+        for time in [*(t for t in sample_times if state.time < t < target), target]:
+            sample = leg.reach(time)
+            if sample is None:
+                break
+            reached.append(sample)
+        spent = leg.counters
+        spent.nfev -= before.nfev
+        spent.njev -= before.njev
+        spent.nlu -= before.nlu
+        spent.steps -= before.steps
+        if sample is None:
+            self.leg = None
+            return None, spent
+        self.leg = leg
+        return reached, spent
+
+
+def _due(triggers: Sequence[Trigger], time: float) -> bool:
+    """A time trigger is due at ``time`` (the end of the step counts)."""
+    return any(isinstance(trigger, TimeTrigger) and trigger.time <= time for trigger in triggers)

@@ -128,12 +128,6 @@ def material_point_jacobian(state: MotionState, material_coordinate: float) -> F
     return jacobian
 
 
-def com_radial_rate(config: Configuration, state: MotionState) -> float:
-    """m^2/s, ``r_com . v_com``: zero at a perigee or apogee of the centre of mass."""
-    position, velocity = com_position_and_velocity(config, state)
-    return float(position @ velocity)
-
-
 def linear_momentum(config: Configuration, state: MotionState) -> FloatArray:
     """kg m/s, total linear momentum: total mass times the centre of mass velocity."""
     return config.total_mass * com_velocity(config, state)

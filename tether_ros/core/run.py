@@ -14,21 +14,16 @@ from enum import StrEnum
 
 from tether_ros.core.build import RunSetup
 from tether_ros.core.control import ControlInputs
-from tether_ros.core.cruise import Cruise
-from tether_ros.core.dynamics import motor_rate
 from tether_ros.core.errors import EventRefusedError
 from tether_ros.core.events import EventReport
-from tether_ros.core.integrator import StepStatus, advance
-from tether_ros.core.model import Configuration
-from tether_ros.core.outputs import TetherOutputs, derived_outputs
+from tether_ros.core.integrator import Stepper, StepStatus
+from tether_ros.core.outputs import TetherOutputs
+from tether_ros.core.plant import Plant
 from tether_ros.core.released import ReleasedBody
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.scenario import Event
 from tether_ros.core.schedule import EventGroup, apply_group, group_events
 from tether_ros.core.state import Controls, MotionState
-from tether_ros.core.triggers import TimeTrigger
-
-TIME_RESOLUTION_S = 1e-9
-"""s; a step whose remaining length is below this is complete (simulation time is kept in ns)."""
 
 
 class RunStatus(StrEnum):
@@ -77,9 +72,10 @@ class Run:
     schedule_scenario_events: bool = True
     """False when the events arrive as requests instead (the dynamics node gets them from capture_event_node)."""
     cruise: bool = True
-    """Carry one solver across boundaries where nothing changes (:mod:`tether_ros.core.cruise`); False starts
-    :func:`advance` afresh at every step."""
-    configuration: Configuration = field(init=False)
+    """Carry one solver across boundaries where nothing changes (:class:`~tether_ros.core.integrator.Stepper`);
+    False starts :func:`~tether_ros.core.integrator.advance` afresh at every step."""
+    plant: Plant[MotionState] = field(init=False)
+    """The tether model with the present configuration (events replace it)."""
     state: MotionState = field(init=False)
     step: int = 0
     status: RunStatus = RunStatus.RUNNING
@@ -95,11 +91,13 @@ class Run:
     """+1 (z = +z_max, the end-1 side) or -1 (the end-2 side) once the run ended at an end stop, else 0."""
     refusal: EventRefusal | None = None
     """The event whose refusal ended the run (status EVENT_REFUSED)."""
-    _cruise: Cruise | None = field(default=None, init=False, repr=False)
+    _stepper: Stepper[MotionState] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        self.configuration = self.setup.configuration
+        self.plant = RigidPlant(self.setup.configuration)
         self.state = self.setup.initial_state
+        end_s = self.step_end_ns(self.step_count) / 1e9
+        self._stepper = Stepper(self.setup.integrator, self.setup.scenario.control_step, end_s, self.cruise)
         self.pending = []
         if self.schedule_scenario_events:
             self.request(self.setup.scenario.events)
@@ -140,10 +138,10 @@ class Run:
         return self.step_end_ns(self.step)
 
     def outputs(self) -> TetherOutputs:
-        return derived_outputs(self.configuration, self.state, self.controls)
+        return self.plant.outputs(self.state, self.controls)
 
     def control_inputs(self) -> ControlInputs:
-        return control_inputs(self.configuration, self.state)
+        return self.plant.control_inputs(self.state)
 
     def advance(self, controls: Controls) -> StepReport:
         """Integrate the next control step with ``controls`` held."""
@@ -154,42 +152,32 @@ class Run:
         applied: list[EventReport] = []
         released: list[ReleasedBody] = []
         refusals: list[EventRefusal] = []
-        spent, cruised = self._cruise_to(target_s, controls)
-        if cruised is not None:
-            self.state = cruised
-        while cruised is None:
+        resume = False
+        while True:
             triggers = [group.trigger for group in self.pending]
-            remaining = target_s - self.state.time
-            if remaining < TIME_RESOLUTION_S and not self._due_now():
-                break
-            result = advance(
-                self.configuration,
-                self.state,
-                controls,
-                max(remaining, TIME_RESOLUTION_S),
-                settings=self.setup.integrator,
-                triggers=triggers,
-            )
+            result = self._stepper.step(self.plant, self.state, controls, target_s, triggers, resume=resume)
+            resume = True
             spent += result.nfev
             self.state = result.state
+            if result.status is StepStatus.COMPLETED:
+                break
             if result.status is StepStatus.END_STOP:
                 self.status = RunStatus.END_STOP
                 self.end_stop_side = result.end_stop
                 break
-            if result.status is StepStatus.TRIGGERED:
-                group = next(group for group in self.pending if group.trigger is result.trigger)
-                self.pending.remove(group)
-                try:
-                    outcome = apply_group(self.configuration, self.state, group)
-                except EventRefusedError as error:
-                    self.refusal = EventRefusal(group.id, self.state.time, str(error))
-                    refusals.append(self.refusal)
-                    self.status = RunStatus.EVENT_REFUSED
-                    break
-                self.configuration, self.state = outcome.configuration, outcome.state
-                self.event_count += 1
-                applied.append(outcome.report)
-                released.extend(outcome.released)
+            group = next(group for group in self.pending if group.trigger is result.trigger)
+            self.pending.remove(group)
+            try:
+                outcome = apply_group(self.plant, self.state, group)
+            except EventRefusedError as error:
+                self.refusal = EventRefusal(group.id, self.state.time, str(error))
+                refusals.append(self.refusal)
+                self.status = RunStatus.EVENT_REFUSED
+                break
+            self.plant, self.state = outcome.plant, outcome.state
+            self.event_count += 1
+            applied.append(outcome.report)
+            released.extend(outcome.released)
         self.released.extend(released)
         self.controls = controls
         self.step += 1
@@ -200,45 +188,6 @@ class Run:
             self.step, self.time_ns, self.outputs(), self.status, spent, tuple(applied), tuple(released),
             tuple(refusals),
         )  # fmt: skip
-
-    def _cruise_to(self, target_s: float, controls: Controls) -> tuple[int, MotionState | None]:
-        """RHS evaluations spent and the state at ``target_s`` from the cruise (None: use :func:`advance`).
-
-        The cruise (module :mod:`tether_ros.core.cruise`) goes on while the controls, the configuration and
-        the pending root triggers are those it was started with and no time trigger falls before
-        ``target_s``; otherwise a new one starts here, or :func:`advance` takes the step.
-        """
-        timed = [group.trigger for group in self.pending if isinstance(group.trigger, TimeTrigger)]
-        if not self.cruise or any(trigger.time <= target_s for trigger in timed):
-            self._cruise = None
-            return 0, None
-        roots = tuple(group.trigger for group in self.pending if not isinstance(group.trigger, TimeTrigger))
-        cruise = self._cruise
-        if (
-            cruise is None
-            or cruise.controls != controls
-            or cruise.configuration is not self.configuration
-            or cruise.triggers != roots
-        ):
-            end_s = self.step_end_ns(self.step_count) / 1e9
-            control_step = self.setup.scenario.control_step
-            # A new command changes the forces a little: the last step size is a better start than the
-            # solver's own guess, which costs two evaluations and usually starts far too small.
-            last_step = None if cruise is None else cruise.step_size
-            first_step = None if last_step is None else min(last_step, end_s - self.state.time)
-            cruise = Cruise(
-                self.configuration, self.state, controls, self.setup.integrator, end_s, control_step, roots, first_step
-            )  # fmt: skip
-        before = cruise.nfev
-        state = cruise.reach(target_s)
-        self._cruise = None if state is None else cruise
-        return cruise.nfev - before, state
-
-    def _due_now(self) -> bool:
-        """A time-triggered group is due at the present instant (the end of the step counts)."""
-        return any(
-            isinstance(group.trigger, TimeTrigger) and group.trigger.time <= self.state.time for group in self.pending
-        )
 
 
 def stop_description(run: Run) -> str:
@@ -256,29 +205,8 @@ def stop_description(run: Run) -> str:
 
 def _end_stop_description(run: Run) -> str:
     """When, at which side, and what to change."""
-    z_max = run.configuration.model.limits.z_max
-    side = "end-1" if run.end_stop_side > 0 else "end-2"
+    stop = next(stop for stop in run.plant.end_stops if stop.side == run.end_stop_side)
     return (
-        f"the facility reached the axial end stop at t = {run.state.time:,.3f} s (during step {run.step}) on the "
-        f"{side} side, z = {run.state.z:+,.3f} m against z_max = {z_max:,.3f} m; the simulator does not integrate "
-        f"past an end stop. To stay clear of it, add axial_reset to controller.modes (it holds the facility at the "
-        f"centre of mass), lower controller.axial_force, or raise actuators.z_max (it must stay below "
-        f"tether.half_length = {run.configuration.half_length:,.1f} m)"
-    )
-
-
-def control_inputs(configuration: Configuration, state: MotionState) -> ControlInputs:
-    """What the controller measures, from the configuration it knows and the state it is sent."""
-    mass = configuration.mass
-    facility_mass = configuration.total_mass - mass.carried_mass
-    return ControlInputs(
-        spin_rate=state.spin_rate,
-        motor_rate=motor_rate(configuration, state),
-        spin_inertia=mass.second_moment_about_facility(state.z) + mass.spin_inertia,
-        z=state.z,
-        z_dot=state.z_dot,
-        facility_mass=facility_mass,
-        carried_mass=mass.carried_mass,
-        carried_first_moment=mass.first_moment,
-        tip_radius=configuration.half_length - state.z,
+        f"the facility reached the axial end stop at t = {run.state.time:,.3f} s (during step {run.step}) "
+        + run.plant.describe_end_stop(run.state, stop)
     )

@@ -10,10 +10,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from tether_ros.core.events import Capture, EventKind, EventOutcome, Release, apply_captures, apply_releases
-from tether_ros.core.model import Configuration
+from tether_ros.core.events import Capture, EventKind, Release
+from tether_ros.core.plant import Outcome, Plant, StateT
 from tether_ros.core.scenario import Event, Velocity
-from tether_ros.core.state import MotionState
 from tether_ros.core.triggers import AlignmentTrigger, PerigeeTrigger, TimeTrigger, Trigger
 from tether_ros.core.velocities import ArrivalOrbit, IdealCapture, InertialVelocity, PayloadVelocity, RelativeVelocity
 
@@ -61,7 +60,7 @@ def group_events(events: Sequence[Event]) -> list[EventGroup]:
     return [EventGroup(key, tuple(members), trigger_of(members[0])) for key, members in grouped.items()]
 
 
-def apply_group(config: Configuration, state: MotionState, group: EventGroup) -> EventOutcome:
+def apply_group(plant: Plant[StateT], state: StateT, group: EventGroup) -> Outcome[StateT]:
     """Apply a group at ``state``; raises :class:`~tether_ros.core.errors.EventRefusedError` naming the problem."""
     if group.kind == "capture":
         captures = []
@@ -69,7 +68,7 @@ def apply_group(config: Configuration, state: MotionState, group: EventGroup) ->
             assert event.mass is not None  # the schema requires mass and velocity of a capture
             assert event.velocity is not None
             captures.append(Capture(event.end, event.mass, payload_velocity_spec(event.velocity), event.add_mass))
-        return apply_captures(config, state, captures, group.id)
+        return plant.capture(state, captures, group.id)
     kind = EventKind.LOSS if group.kind == "loss" else EventKind.RELEASE
     releases = [
         Release(
@@ -81,4 +80,4 @@ def apply_group(config: Configuration, state: MotionState, group: EventGroup) ->
         )
         for event in group.events
     ]
-    return apply_releases(config, state, releases, group.id)
+    return plant.release(state, releases, group.id)

@@ -1,4 +1,4 @@
-"""Chained control steps with recorded states, for tests and the headless runner."""
+"""Chained control steps with recorded states, for tests: the stepper a run uses, without events."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import numpy as np
 
 from tether_ros.core.checks import require_positive
 from tether_ros.core.errors import StateValueError
-from tether_ros.core.integrator import IntegratorSettings, StepStatus, advance
-from tether_ros.core.model import Configuration
+from tether_ros.core.integrator import IntegratorSettings, Stepper, StepStatus
+from tether_ros.core.plant import Plant
 from tether_ros.core.state import Controls, MotionState
 from tether_ros.core.tether import FloatArray
 from tether_ros.core.triggers import Trigger
@@ -40,7 +40,7 @@ class Trajectory:
 
 
 def simulate(
-    config: Configuration,
+    plant: Plant[MotionState],
     initial: MotionState,
     controls: Controls | ControlLaw,
     duration: float,
@@ -50,7 +50,7 @@ def simulate(
     settings: IntegratorSettings | None = None,
     triggers: Sequence[Trigger] = (),
 ) -> Trajectory:
-    """Run ``duration`` seconds in control steps (one step if ``control_step`` is None).
+    """Run ``duration`` seconds in control steps (one step if ``control_step`` is None), as a run does.
 
     ``controls`` is fixed or a law evaluated at the start of each step. States are recorded at the end
     of every control step and, from the dense output, every ``sample_interval`` seconds. The run stops
@@ -65,14 +65,14 @@ def simulate(
         count = int(np.floor(duration / interval + 1e-9))
         wanted = [initial.time + k * interval for k in range(1, count + 1)]
     law: ControlLaw = controls if callable(controls) else (lambda _state: controls)
+    stepper: Stepper[MotionState] = Stepper(settings or IntegratorSettings(), step, end)
     states = [initial]
     state = initial
     nfev = steps = control_steps = 0
     status = StepStatus.COMPLETED
     while state.time < end and status is StepStatus.COMPLETED:
-        dt = min(step, end - state.time)
-        inside = [t for t in wanted if state.time < t < state.time + dt]
-        result = advance(config, state, law(state), dt, settings=settings, triggers=triggers, sample_times=inside)
+        target = state.time + min(step, end - state.time)
+        result = stepper.step(plant, state, law(state), target, triggers, sample_times=wanted)
         nfev += result.nfev
         steps += result.steps
         control_steps += 1

@@ -8,12 +8,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from functools import cache, cached_property
 
 import numpy as np
 
 from tether_ros.core.errors import StateValueError
 from tether_ros.core.model import Configuration
 from tether_ros.core.tether import FloatArray
+
+COORDINATES = ("r", "theta", "psi", "z", "beta")
+"""Every generalised coordinate of the rigid model (physics.md section 3), as :class:`MotionState` names them."""
+RATES = tuple(f"{name}_dot" for name in COORDINATES)
+"""Their rates, in the same order."""
+WORK_INTEGRALS = ("motor_work", "axial_work")
+"""Integrated beside the motion: the actuators' work since t = 0."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -98,8 +106,31 @@ class StateLayout:
 
     @classmethod
     def of(cls, config: Configuration) -> StateLayout:
-        """The layout that ``config`` integrates."""
-        return cls(axial=config.model.axial_drive, outrigger=config.model.outrigger is not None)
+        """The layout that ``config`` integrates (one shared instance per layout)."""
+        return _layout(config.model.axial_drive, config.model.outrigger is not None)
+
+    @cached_property
+    def coordinates(self) -> tuple[str, ...]:
+        """Names of the integrated coordinates, in the vector's order."""
+        active = (True, True, True, self.axial, self.outrigger)
+        return tuple(name for name, integrated in zip(COORDINATES, active, strict=True) if integrated)
+
+    @cached_property
+    def rates(self) -> tuple[str, ...]:
+        """Names of their rates."""
+        return tuple(f"{name}_dot" for name in self.coordinates)
+
+    @cached_property
+    def names(self) -> tuple[str, ...]:
+        """Every component of the integrator's vector, in order."""
+        return self.coordinates + self.rates + WORK_INTEGRALS
+
+    def index(self, name: str) -> int:
+        """Position of component ``name`` in the vector; ValueError when it is not integrated."""
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise ValueError(f"{name!r} is not integrated in this layout ({', '.join(self.names)})") from None
 
     @property
     def coordinate_count(self) -> int:
@@ -108,13 +139,13 @@ class StateLayout:
 
     @property
     def active_indices(self) -> list[int]:
-        """Indices into (R, theta, psi, z, beta) of the integrated coordinates."""
-        return [0, 1, 2] + ([3] if self.axial else []) + ([4] if self.outrigger else [])
+        """Indices into :data:`COORDINATES` of the integrated coordinates."""
+        return [COORDINATES.index(name) for name in self.coordinates]
 
     @property
     def size(self) -> int:
         """Length of the integrator's vector: coordinates, rates and two work integrals."""
-        return 2 * self.coordinate_count + 2
+        return len(self.names)
 
     def check(self, state: MotionState) -> None:
         """Refuse rates of coordinates this layout holds fixed."""
@@ -158,3 +189,8 @@ class StateLayout:
             motor_work=values[-2],
             axial_work=values[-1],
         )
+
+
+@cache
+def _layout(axial: bool, outrigger: bool) -> StateLayout:
+    return StateLayout(axial=axial, outrigger=outrigger)

@@ -9,12 +9,11 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from tether_ros.core.checks import require_finite
 from tether_ros.core.errors import TriggerParameterError
-from tether_ros.core.kinematics import com_radial_rate
-from tether_ros.core.model import Configuration
-from tether_ros.core.state import MotionState
+from tether_ros.core.plant import Plant
 
 ARMING_DELAY_S = 1e-6
 """s; far below any orbital or spin time scale, far above the rounding of an event root."""
@@ -55,7 +54,8 @@ class AlignmentTrigger:
 class ConditionTrigger:
     """When ``condition(state)`` crosses zero in ``direction`` (+1 rising, -1 falling, 0 either)."""
 
-    condition: Callable[[MotionState], float]
+    condition: Callable[[Any], float]
+    """Of the plant's state."""
     direction: int = 0
     after: float = 0.0
 
@@ -74,13 +74,22 @@ def arming_time(trigger: RootTrigger) -> float:
     return trigger.after + ARMING_DELAY_S
 
 
-def trigger_condition(trigger: RootTrigger, config: Configuration) -> tuple[Callable[[MotionState], float], int]:
-    """The function whose root is the trigger, and the crossing direction that counts."""
+StateCondition = Callable[[Any], float]
+
+
+def trigger_condition(trigger: RootTrigger, plant: Plant[Any]) -> tuple[StateCondition, int]:
+    """The function of the plant's state whose root is the trigger, and the crossing direction that counts."""
     if isinstance(trigger, PerigeeTrigger):
-        return (lambda state: com_radial_rate(config, state)), 1
+        return (lambda state: _com_radial_rate(plant, state)), 1
     if isinstance(trigger, AlignmentTrigger):
         # sin(psi/2) vanishes exactly at psi = 2k pi (end 1 up), cos(psi/2) at psi = (2k+1) pi.
         if trigger.end1_up:
-            return (lambda state: math.sin(0.5 * state.psi)), 0
-        return (lambda state: math.cos(0.5 * state.psi)), 0
+            return (lambda state: math.sin(0.5 * plant.tether_angle(state))), 0
+        return (lambda state: math.cos(0.5 * plant.tether_angle(state))), 0
     return trigger.condition, trigger.direction
+
+
+def _com_radial_rate(plant: Plant[Any], state: Any) -> float:
+    """m^2/s, ``r_com . v_com``: zero at a perigee or apogee of the centre of mass."""
+    position, velocity = plant.com(state)
+    return float(position @ velocity)

@@ -27,7 +27,7 @@ from tether_ros.core.build import build_run
 from tether_ros.core.control import Controller
 from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.model import Configuration, EndBody
-from tether_ros.core.run import control_inputs
+from tether_ros.core.rigid import STATE_FIELDS, RigidPlant
 from tether_ros.core.state import MotionState
 from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
@@ -45,7 +45,7 @@ PARAMETERS = (
                      f"(0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
 )
 
-_COORDINATES = ("r", "theta", "psi", "z", "beta", "r_dot", "theta_dot", "psi_dot", "z_dot", "beta_dot")
+_COORDINATES = STATE_FIELDS
 _STATE_CODEC = cdr.codec(topics.STATE.type_name)
 _COMMAND_CODEC = cdr.codec(topics.COMMAND.type_name)
 _READ_STATE = itemgetter(
@@ -154,7 +154,7 @@ class ControllerNode(Node):
         if message.step >= self.step_count:
             return  # the final state: no step follows it
         self.configuration = with_end_masses(self.configuration, message.end1_mass, message.end2_mass)
-        inputs = control_inputs(self.configuration, message.state)
+        inputs = RigidPlant(self.configuration).control_inputs(message.state)
         command = self.controller.command(inputs, self.control_step)
         fields = convert.command_fields(command, message.step + 1, message.time_ns)
         self.publisher.publish(_COMMAND_CODEC.encode(fields))

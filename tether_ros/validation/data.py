@@ -22,6 +22,7 @@ from tether_ros.core.dynamics import angular_momentum, kinetic_energy, potential
 from tether_ros.core.events import EventReport
 from tether_ros.core.kinematics import com_offset
 from tether_ros.core.model import Configuration
+from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.scenario import Scenario
 from tether_ros.core.schedule import apply_group, group_events
 from tether_ros.core.state import MotionState
@@ -123,8 +124,9 @@ def initial_events(scenario: Scenario) -> InitialEvents:
                 f"{scenario.name}: event {group.id!r} is not at t = {state.time} s; the report accounts only for "
                 "events at the start"
             )
-        outcome = apply_group(config, state, group)
-        config, state = outcome.configuration, outcome.state
+        outcome = apply_group(RigidPlant(config), state, group)
+        assert isinstance(outcome.plant, RigidPlant)  # a rigid plant's events give a rigid plant
+        config, state = outcome.plant.configuration, outcome.state
         reports.append(outcome.report)
     return InitialEvents(
         energy_change=total_energy(config, state) - energy_before,

@@ -1,0 +1,180 @@
+"""The seam between a tether model and everything else: what a plant provides to the core.
+
+The integrator (:mod:`tether_ros.core.integrator`), the run loop (:mod:`tether_ros.core.run`), the event
+schedule, the triggers, the outputs and the controller's measurements call a plant only through
+:class:`Plant`; none of them knows which coordinates a model has or where they sit in the integrator's
+vector. The rigid model of ``docs/model.md`` is one implementation (:class:`tether_ros.core.rigid.RigidPlant`);
+a lumped-mass model (``docs/flexible.md``) is another, with a larger state and no end stops.
+
+A plant is bound to one configuration (the bodies and the masses at the ends); an event gives a new plant.
+Implementing one, as scipy's ``OdeSolver`` asks of a solver:
+
+1. ``layout``: a :class:`StateLayout` naming every component of the integrator vector
+   (``layout.index("z")``), packing a state into it and unpacking one from it. Nothing else indexes the
+   vector.
+2. ``equations(controls, state)``: the right-hand side ``y' = f(t, y)`` in that layout with ``controls``
+   held (a zero-order hold over a control step); ``state`` supplies what the layout does not integrate.
+   ``check_controls`` refuses commands beyond the actuator limits before a step.
+3. ``end_stops`` and ``end_stop_now``: bounds on components of the vector that the integrator locates and
+   never crosses (empty when the model has none); ``describe_end_stop`` tells a user about a contact.
+4. Invariants: ``kinetic_energy``, ``potential_energy`` and ``angular_momentum`` about Earth's centre.
+5. Kinematics in the frame "eci": ``facility``, ``end`` and ``com`` give (position, velocity) pairs, and
+   ``tether_angle`` the angle of the tether (end 1's side) from the local vertical, which the alignment
+   triggers watch.
+6. Impulses: ``capture`` and ``release`` apply payload events at an instant and return an :class:`Outcome`
+   (the plant after, the state after, the report, the departing bodies).
+7. ``root_load`` at each sub-span root, and ``outputs``: every derived output of a state (the fields of
+   ``TetherState.msg`` by name, see ``tether_ros.convert.state_fields``).
+8. ``control_inputs``: what the controller measures.
+9. Initial states: ``state_from_com_orbit`` (the centre of mass on a conic, the tether at an angle).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Generic, Protocol, TypeVar
+
+from tether_ros.core.tether import FloatArray
+
+if TYPE_CHECKING:
+    from tether_ros.core.control import ControlInputs
+    from tether_ros.core.events import Capture, EventReport, Release
+    from tether_ros.core.loads import RootLoad
+    from tether_ros.core.outputs import TetherOutputs
+    from tether_ros.core.released import ReleasedBody
+    from tether_ros.core.state import Controls
+
+
+class PlantState(Protocol):
+    """What the core reads of any plant's state: its time."""
+
+    @property
+    def time(self) -> float: ...
+
+
+StateT = TypeVar("StateT", bound=PlantState)
+Vectors = tuple[FloatArray, FloatArray]
+"""m and m/s, a position and a velocity in the orbit plane, frame "eci"."""
+RightHandSide = Callable[[float, FloatArray], FloatArray]
+
+
+class StateLayout(Protocol[StateT]):
+    """Names of the integrator vector's components and the packing of a state into it."""
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Every component of the vector, in order (coordinates, rates, then integrals such as work)."""
+        ...
+
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        """The integrated generalised coordinates."""
+        ...
+
+    @property
+    def rates(self) -> tuple[str, ...]:
+        """Their rates, in the same order."""
+        ...
+
+    @property
+    def size(self) -> int:
+        """Length of the vector."""
+        ...
+
+    def index(self, name: str) -> int:
+        """Position of component ``name``; ValueError when the layout does not integrate it."""
+        ...
+
+    def pack(self, state: StateT) -> FloatArray:
+        """The vector of ``state``."""
+        ...
+
+    def unpack(self, time: float, vector: FloatArray, held: StateT) -> StateT:
+        """The state at ``time`` for ``vector``; what the layout does not integrate is copied from ``held``."""
+        ...
+
+
+@dataclass(frozen=True)
+class EndStop:
+    """A bound the integrator locates and never crosses: ``vector[component] = side * bound``, moving outwards."""
+
+    component: str
+    """Name of the component in the plant's layout."""
+    bound: float
+    """> 0, in the component's unit."""
+    side: int
+    """+1 (the upper bound) or -1 (the lower bound)."""
+
+
+@dataclass(frozen=True)
+class Outcome(Generic[StateT]):
+    """A plant and its state after an event, the event's report, and any bodies that left."""
+
+    plant: Plant[StateT]
+    state: StateT
+    report: EventReport
+    released: tuple[ReleasedBody, ...] = ()
+
+
+class Plant(Protocol[StateT]):
+    """A tether model bound to one configuration (module docstring: what an implementation provides)."""
+
+    @property
+    def layout(self) -> StateLayout[StateT]: ...
+
+    def equations(self, controls: Controls, state: StateT) -> RightHandSide: ...
+
+    def check_controls(self, state: StateT, controls: Controls) -> None:
+        """Raise :class:`~tether_ros.core.errors.ControlLimitError` for commands beyond the limits."""
+        ...
+
+    @property
+    def end_stops(self) -> tuple[EndStop, ...]: ...
+
+    def end_stop_now(self, state: StateT, controls: Controls) -> EndStop | None:
+        """The stop ``state`` is at (or beyond) and would move further out of, else None."""
+        ...
+
+    def describe_end_stop(self, state: StateT, stop: EndStop) -> str:
+        """What a user reads when a run stopped at ``stop``: where, and what to change."""
+        ...
+
+    def kinetic_energy(self, state: StateT) -> float: ...
+
+    def potential_energy(self, state: StateT) -> float: ...
+
+    def angular_momentum(self, state: StateT) -> float: ...
+
+    def facility(self, state: StateT) -> Vectors: ...
+
+    def end(self, state: StateT, end: int) -> Vectors: ...
+
+    def com(self, state: StateT) -> Vectors: ...
+
+    def tether_angle(self, state: StateT) -> float:
+        """rad, the tether's angle (end 1's side) from the facility's local vertical."""
+        ...
+
+    def capture(self, state: StateT, captures: Sequence[Capture], event_id: str = "") -> Outcome[StateT]: ...
+
+    def release(self, state: StateT, releases: Sequence[Release], event_id: str = "") -> Outcome[StateT]: ...
+
+    def root_load(self, state: StateT, controls: Controls, end: int) -> RootLoad: ...
+
+    def outputs(self, state: StateT, controls: Controls) -> TetherOutputs: ...
+
+    def control_inputs(self, state: StateT) -> ControlInputs: ...
+
+    def state_from_com_orbit(
+        self,
+        perigee_radius: float,
+        eccentricity: float,
+        argument_of_perigee: float = 0.0,
+        true_anomaly: float = 0.0,
+        psi: float = 0.0,
+        *,
+        spin_rate: float | None = None,
+        psi_dot: float | None = None,
+        time: float = 0.0,
+    ) -> StateT: ...

@@ -1,0 +1,187 @@
+"""The rigid planar model (docs/model.md, physics.md) as a :class:`~tether_ros.core.plant.Plant`.
+
+The physics stays where it is: the state and its layout (``state.py``), the equations of motion and the
+invariants (``dynamics.py``), the kinematics (``kinematics.py``), the root loads (``loads.py``), the
+derived outputs (``outputs.py``), the impulses (``events.py``) and the initial states (``initial.py``).
+This module binds them to one configuration behind the plant interface, with the two rules that are
+the rigid model's own: the actuator limits and the axial end stops.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from tether_ros.core.control import ControlInputs
+from tether_ros.core.dynamics import (
+    EquationsOfMotion,
+    accelerations,
+    angular_momentum,
+    kinetic_energy,
+    motor_rate,
+    potential_energy,
+)
+from tether_ros.core.errors import ControlLimitError
+from tether_ros.core.events import Capture, Release, apply_captures, apply_releases
+from tether_ros.core.initial import state_from_com_orbit
+from tether_ros.core.kinematics import (
+    com_position_and_velocity,
+    end_position_and_velocity,
+    facility_position,
+    facility_velocity,
+)
+from tether_ros.core.loads import RootLoad, root_load
+from tether_ros.core.model import Configuration
+from tether_ros.core.outputs import TetherOutputs, derived_outputs
+from tether_ros.core.plant import EndStop, Outcome, RightHandSide, Vectors
+from tether_ros.core.state import COORDINATES, RATES, Controls, MotionState, StateLayout
+
+LIMIT_SLACK = 1e-12
+"""Relative slack on actuator limits, so a command clipped exactly to a limit is accepted."""
+
+STATE_FIELDS = COORDINATES + RATES
+"""The :class:`MotionState` fields a ``TetherState`` message carries under the same names."""
+
+AXIAL_COMPONENT = "z"
+"""The coordinate the axial end stops bound."""
+
+
+@dataclass(frozen=True)
+class RigidPlant:
+    """The rigid model with ``configuration``'s bodies and end masses."""
+
+    configuration: Configuration
+
+    @property
+    def layout(self) -> StateLayout:
+        return StateLayout.of(self.configuration)
+
+    def equations(self, controls: Controls, state: MotionState) -> RightHandSide:
+        return EquationsOfMotion(self.configuration, controls, state.z)
+
+    def check_controls(self, state: MotionState, controls: Controls) -> None:
+        """Refuse commands beyond the actuator limits (torque, power at the present rotor rate, force)."""
+        limits = self.configuration.model.limits
+        torque = abs(controls.motor_torque)
+        if torque > limits.tau_max * (1.0 + LIMIT_SLACK):
+            raise ControlLimitError(
+                "controls.motor_torque", controls.motor_torque, f"|tau| > tau_max = {limits.tau_max}"
+            )
+        if limits.power_max is not None:
+            power = torque * abs(motor_rate(self.configuration, state))
+            if power > limits.power_max * (1.0 + LIMIT_SLACK):
+                raise ControlLimitError(
+                    "controls.motor_torque", controls.motor_torque, f"motor power {power} W > power_max"
+                )
+        if abs(controls.axial_force) > limits.force_max * (1.0 + LIMIT_SLACK):
+            raise ControlLimitError(
+                "controls.axial_force", controls.axial_force, f"|F_z| > force_max = {limits.force_max}"
+            )
+
+    @property
+    def end_stops(self) -> tuple[EndStop, ...]:
+        """``z = +z_max`` and ``z = -z_max`` with the axial drive and a ``z_max``, else none."""
+        model = self.configuration.model
+        z_max = model.limits.z_max
+        if not model.axial_drive or z_max is None:
+            return ()
+        return (EndStop(AXIAL_COMPONENT, z_max, 1), EndStop(AXIAL_COMPONENT, z_max, -1))
+
+    def end_stop_now(self, state: MotionState, controls: Controls) -> EndStop | None:
+        """The stop the facility is at (or beyond) and would move further out of."""
+        stops = self.end_stops
+        if not stops or abs(state.z) < stops[0].bound:
+            return None
+        side = 1 if state.z > 0.0 else -1
+        stop = next(stop for stop in stops if stop.side == side)
+        outward_rate = side * state.z_dot
+        if outward_rate > 0.0:
+            return stop
+        if outward_rate == 0.0 and side * self._axial_acceleration(state, controls) > 0.0:
+            return stop
+        return None
+
+    def _axial_acceleration(self, state: MotionState, controls: Controls) -> float:
+        return accelerations(self.configuration, controls, state)[COORDINATES.index(AXIAL_COMPONENT)]
+
+    def describe_end_stop(self, state: MotionState, stop: EndStop) -> str:
+        side = "end-1" if stop.side > 0 else "end-2"
+        return (
+            f"on the {side} side, z = {state.z:+,.3f} m against z_max = {stop.bound:,.3f} m; the simulator does "
+            f"not integrate past an end stop. To stay clear of it, add axial_reset to controller.modes (it holds "
+            f"the facility at the centre of mass), lower controller.axial_force, or raise actuators.z_max (it "
+            f"must stay below tether.half_length = {self.configuration.half_length:,.1f} m)"
+        )
+
+    def kinetic_energy(self, state: MotionState) -> float:
+        return kinetic_energy(self.configuration, state)
+
+    def potential_energy(self, state: MotionState) -> float:
+        return potential_energy(self.configuration, state)
+
+    def angular_momentum(self, state: MotionState) -> float:
+        return angular_momentum(self.configuration, state)
+
+    def facility(self, state: MotionState) -> Vectors:
+        return facility_position(state), facility_velocity(state)
+
+    def end(self, state: MotionState, end: int) -> Vectors:
+        return end_position_and_velocity(self.configuration, state, end)
+
+    def com(self, state: MotionState) -> Vectors:
+        return com_position_and_velocity(self.configuration, state)
+
+    def tether_angle(self, state: MotionState) -> float:
+        return state.psi
+
+    def capture(self, state: MotionState, captures: Sequence[Capture], event_id: str = "") -> Outcome[MotionState]:
+        outcome = apply_captures(self.configuration, state, captures, event_id)
+        return Outcome(RigidPlant(outcome.configuration), outcome.state, outcome.report, outcome.released)
+
+    def release(self, state: MotionState, releases: Sequence[Release], event_id: str = "") -> Outcome[MotionState]:
+        outcome = apply_releases(self.configuration, state, releases, event_id)
+        return Outcome(RigidPlant(outcome.configuration), outcome.state, outcome.report, outcome.released)
+
+    def root_load(self, state: MotionState, controls: Controls, end: int) -> RootLoad:
+        return root_load(self.configuration, state, controls, end)
+
+    def outputs(self, state: MotionState, controls: Controls) -> TetherOutputs:
+        return derived_outputs(self.configuration, state, controls)
+
+    def control_inputs(self, state: MotionState) -> ControlInputs:
+        """What the controller measures, from the configuration it knows and the state it is sent."""
+        configuration = self.configuration
+        mass = configuration.mass
+        facility_mass = configuration.total_mass - mass.carried_mass
+        return ControlInputs(
+            spin_rate=state.spin_rate,
+            motor_rate=motor_rate(configuration, state),
+            spin_inertia=mass.second_moment_about_facility(state.z) + mass.spin_inertia,
+            z=state.z,
+            z_dot=state.z_dot,
+            facility_mass=facility_mass,
+            carried_mass=mass.carried_mass,
+            carried_first_moment=mass.first_moment,
+            tip_radius=configuration.half_length - state.z,
+        )
+
+    def state_from_com_orbit(
+        self,
+        perigee_radius: float,
+        eccentricity: float,
+        argument_of_perigee: float = 0.0,
+        true_anomaly: float = 0.0,
+        psi: float = 0.0,
+        *,
+        spin_rate: float | None = None,
+        psi_dot: float | None = None,
+        time: float = 0.0,
+        z: float = 0.0,
+        z_dot: float = 0.0,
+        beta: float = 0.0,
+        beta_dot: float = 0.0,
+    ) -> MotionState:
+        return state_from_com_orbit(
+            self.configuration, perigee_radius, eccentricity, argument_of_perigee, true_anomaly, psi,
+            spin_rate=spin_rate, psi_dot=psi_dot, z=z, z_dot=z_dot, beta=beta, beta_dot=beta_dot, time=time,
+        )  # fmt: skip
