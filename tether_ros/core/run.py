@@ -9,8 +9,9 @@ inside the step are applied at their exact instants and the integration goes on 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 from enum import StrEnum
+from typing import Any
 
 from tether_ros.core.build import RunSetup
 from tether_ros.core.control import ControlInputs
@@ -23,7 +24,7 @@ from tether_ros.core.released import ReleasedBody
 from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.scenario import Event
 from tether_ros.core.schedule import EventGroup, apply_group, group_events
-from tether_ros.core.state import Controls, MotionState
+from tether_ros.core.state import Controls
 
 
 class RunStatus(StrEnum):
@@ -74,9 +75,12 @@ class Run:
     cruise: bool = True
     """Carry one solver across boundaries where nothing changes (:class:`~tether_ros.core.integrator.Stepper`);
     False starts :func:`~tether_ros.core.integrator.advance` afresh at every step."""
-    plant: Plant[MotionState] = field(init=False)
+    model: InitVar[tuple[Plant[Any], Any] | None] = None
+    """A plant and its initial state in place of the rigid model of the setup's configuration and state."""
+    plant: Plant[Any] = field(init=False)
     """The tether model with the present configuration (events replace it)."""
-    state: MotionState = field(init=False)
+    state: Any = field(init=False)
+    """The plant's state (a :class:`~tether_ros.core.state.MotionState` for the rigid model)."""
     step: int = 0
     status: RunStatus = RunStatus.RUNNING
     nfev: int = 0
@@ -91,11 +95,10 @@ class Run:
     """+1 (z = +z_max, the end-1 side) or -1 (the end-2 side) once the run ended at an end stop, else 0."""
     refusal: EventRefusal | None = None
     """The event whose refusal ended the run (status EVENT_REFUSED)."""
-    _stepper: Stepper[MotionState] = field(init=False, repr=False)
+    _stepper: Stepper[Any] = field(init=False, repr=False)
 
-    def __post_init__(self) -> None:
-        self.plant = RigidPlant(self.setup.configuration)
-        self.state = self.setup.initial_state
+    def __post_init__(self, model: tuple[Plant[Any], Any] | None) -> None:
+        self.plant, self.state = model or (RigidPlant(self.setup.configuration), self.setup.initial_state)
         end_s = self.step_end_ns(self.step_count) / 1e9
         self._stepper = Stepper(self.setup.integrator, self.setup.scenario.control_step, end_s, self.cruise)
         self.pending = []
