@@ -22,7 +22,7 @@ from tether_ros.bags.errors import BagError
 from tether_ros.cli.errors import UsageError
 from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.runner.progress import Progress
-from tether_ros.runner.protocol import DEFAULT_WAIT_TIMEOUT_S
+from tether_ros.runner.protocol import CONTROLLERS, DEFAULT_WAIT_TIMEOUT_S, EXTERNAL_CONTROLLER
 
 # The scenario schema (pydantic) and the runner (SciPy, NumPy) are imported where they are used,
 # so that every other `tether` call, `--help` included, starts without them.
@@ -95,6 +95,8 @@ def sim(args: argparse.Namespace) -> int:
     scenario = _load(args.scenario)
     _check_output(args.output)
     wait_for = _wait_for_topics(args)
+    if args.controller == EXTERNAL_CONTROLLER and args.headless:
+        raise UsageError("--controller external needs DDS: a headless run has no topics for it (drop --headless)")
     progress = Progress(scenario.duration, enabled=None if not args.quiet else False)
     try:
         if args.headless:
@@ -105,7 +107,7 @@ def sim(args: argparse.Namespace) -> int:
         from tether_ros.runner.domains import DomainUnavailableError
         from tether_ros.runner.processes import ExecutableNotFoundError, RunOptions, run_processes
 
-        options = RunOptions(wait_for=wait_for, wait_timeout_s=args.wait_timeout)
+        options = RunOptions(wait_for=wait_for, wait_timeout_s=args.wait_timeout, controller=args.controller)
         announce = None if args.quiet else _announce
         try:
             return run_processes(args.scenario, scenario, args.output, progress, options, announce)
@@ -210,5 +212,13 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         metavar="S",
         help="wall seconds the nodes wait for subscribers, event requests and commands before giving up "
         "(0: no limit; default: %(default)s)",
+    )
+    parser.add_argument(
+        "--controller",
+        choices=CONTROLLERS,
+        default=CONTROLLERS[0],
+        help="internal: controller_node (the scenario's controller section); external: start everything but "
+        "controller_node and wait (--wait-timeout) for your node publishing tether_msgs/msg/TetherCommand on "
+        "/tether/command, which lockstep then runs against (default: %(default)s)",
     )
     parser.set_defaults(verb=sim)

@@ -68,6 +68,8 @@ WATCH_PERIOD_S = 0.5
 _COMMAND_CODEC = cdr.codec(topics.COMMAND.type_name)
 _READ_COMMAND = itemgetter(*(_COMMAND_CODEC.index(name) for name in ("step", "motor_torque", "axial_force")))
 WAIT_REPORT_INTERVAL_S = 5.0
+READ_TOPICS = {topic.name: topic.type_name for topic in (topics.COMMAND, topics.EVENT_REQUESTS)}
+"""The topics this node reads, with their types."""
 EARLY_END_EXITS = {RunStatus.END_STOP: EXIT_END_STOP, RunStatus.EVENT_REFUSED: EXIT_EVENT_REFUSED}
 
 PARAMETERS = (
@@ -75,6 +77,7 @@ PARAMETERS = (
     ("mode", "'lockstep' (default: a step per controller command) or 'paced' (rate x wall time)"),
     ("rate", "paced mode: simulated seconds per wall second (> 0)"),
     ("subscribers", "start once each TOPIC=N entry's topic has N subscribers (default ['/tether/state=1'])"),
+    ("publishers", "start once each TOPIC=N entry's topic (one it reads) has N publishers (an external controller)"),
     ("expected_event_requests", "scheduled event requests to hold before the first step"),
     ("startup_timeout", f"wall s to wait for subscribers and requests (0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
     ("command_timeout", f"lockstep: wall s to wait for a command (0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
@@ -95,6 +98,12 @@ class DynamicsNode(Node):
             self.required_subscribers = parse_subscriber_entries(entries)
         except ValueError as error:
             raise NodeConfigurationError(f"parameter 'subscribers': {error}") from None
+        # An empty list would read as a byte array: the default is one entry that asks for nothing.
+        entries = declare(self, "publishers", [f"{topics.COMMAND.name}=0"], "TOPIC=N: publishers to wait for")
+        try:
+            self.required_publishers = parse_subscriber_entries(entries)
+        except ValueError as error:
+            raise NodeConfigurationError(f"parameter 'publishers': {error}") from None
         self.expected_requests = declare(
             self, "expected_event_requests", 0, "scheduled event requests to hold first", minimum=0, maximum=100000
         )
@@ -135,11 +144,19 @@ class DynamicsNode(Node):
             topic.name: self.create_publisher(self.message_types[topic.name], topic.name, to_rclpy(topic.qos))
             for topic in topics.DYNAMICS_OUTPUTS
         }
-        unknown = sorted(set(self.required_subscribers) - set(self.publishers_by_topic))
+        # /tether/command's subscribers (this node, the recorder) count too: an external controller does not wait
+        # for them as controller_node does, so this node does.
+        unknown = sorted(set(self.required_subscribers) - set(self.publishers_by_topic) - set(READ_TOPICS))
         if unknown:
             raise NodeConfigurationError(
-                f"parameter 'subscribers': this node does not publish {', '.join(unknown)} "
+                f"parameter 'subscribers': this node neither publishes nor reads {', '.join(unknown)} "
                 f"(it publishes {', '.join(self.publishers_by_topic)})"
+            )
+        unknown = sorted(set(self.required_publishers) - set(READ_TOPICS))
+        if unknown:
+            raise NodeConfigurationError(
+                f"parameter 'publishers': this node does not read {', '.join(unknown)} "
+                f"(it reads {', '.join(READ_TOPICS)})"
             )
         # Messages go out as CDR bytes packed by tether_ros.cdr: no rclpy message object on the way.
         self.encoders: dict[str, Callable[[convert.Fields], bytes]] = {
@@ -162,9 +179,14 @@ class DynamicsNode(Node):
         """What start-up still waits for (empty when ready)."""
         missing = []
         for name, required in self.required_subscribers.items():
-            count = self.publishers_by_topic[name].get_subscription_count()
+            publisher = self.publishers_by_topic.get(name)
+            count = self.count_subscribers(name) if publisher is None else publisher.get_subscription_count()
             if count < required:
                 missing.append(f"subscribers on {name} {count}/{required}")
+        for name, required in self.required_publishers.items():
+            count = self.count_publishers(name)
+            if count < required:
+                missing.append(f"publishers of {READ_TOPICS[name]} on {name} {count}/{required}")
         if len(self.request_ids) < self.expected_requests:
             received = f"{len(self.request_ids)}/{self.expected_requests}"
             missing.append(f"scheduled event requests on {topics.EVENT_REQUESTS.name} {received}")

@@ -2,7 +2,8 @@
 
 Each run talks in a ROS domain of its own (:mod:`tether_ros.runner.domains`): ``ROS_DOMAIN_ID`` if the user
 sets it, else a free one reserved for the run, so that concurrent runs never hear each other.
-Start order: the recorder, then the controller and the capture-event node, then the dynamics node, which
+Start order: the recorder, then the controller (none with ``--controller external``: the user's node) and
+the capture-event node, then the dynamics node, which
 waits until every topic it publishes has the subscribers it must have (the controller, the recorder for the
 recorded topics, and one per ``--wait-for``) and it holds the scheduled event requests; every such wait is
 bounded, and a node whose wait runs out says what it missed and exits.
@@ -37,8 +38,10 @@ from tether_ros.runner.domains import Domain, environment_for, run_domain
 from tether_ros.runner.headless import recorded_topics
 from tether_ros.runner.progress import Progress
 from tether_ros.runner.protocol import (
+    CONTROLLERS,
     DEFAULT_WAIT_TIMEOUT_S,
     EARLY_END_STATUSES,
+    EXTERNAL_CONTROLLER,
     OUTCOME_PREFIX,
     PROGRESS_PREFIX,
     subscriber_entries,
@@ -65,6 +68,8 @@ class RunOptions:
     """Topics that must each have one more subscriber (the user's) before the first step."""
     wait_timeout_s: float = DEFAULT_WAIT_TIMEOUT_S
     """How long the nodes wait for subscribers, event requests and commands before giving up (0: no limit)."""
+    controller: str = CONTROLLERS[0]
+    """``internal`` (controller_node) or ``external`` (the user's node publishes /tether/command)."""
 
 
 class ExecutableNotFoundError(FileNotFoundError):
@@ -165,19 +170,22 @@ class NodeProcess:
         return None
 
 
-def subscriber_counts(scenario: Scenario, wait_for: Sequence[str]) -> tuple[dict[str, int], int]:
+def subscriber_counts(
+    scenario: Scenario, wait_for: Sequence[str], external_controller: bool = False
+) -> tuple[dict[str, int], int]:
     """Subscribers the dynamics node waits for per topic, and those the controller waits for on commands.
 
     Each recorded topic has the recorder, ``/tether/state`` also the controller, ``/tether/command`` the
     dynamics node, and each ``wait_for`` entry adds one (the user's subscriber). ``/clock`` also has the
-    three nodes themselves, which run on simulation time (the dynamics node counts its own subscription).
+    three nodes themselves, which run on simulation time (the dynamics node counts its own subscription);
+    an external controller is not counted there (it need not use simulation time).
     """
     recorded = {topic.name for topic in recorded_topics(scenario)}
     counts = {
         topic.name: int(topic.name in recorded) + wait_for.count(topic.name) for topic in topics.DYNAMICS_OUTPUTS
     }
     counts[topics.STATE.name] += 1
-    counts[topics.CLOCK.name] += SIM_TIME_NODES
+    counts[topics.CLOCK.name] += SIM_TIME_NODES - int(external_controller)
     command = 1 + int(topics.COMMAND.name in recorded) + wait_for.count(topics.COMMAND.name)
     return counts, command
 
@@ -221,27 +229,45 @@ def node_processes(
     }
     if record.topics != "all":
         recorder["topics"] = list(record.topics)
-    dynamics_subscribers, command_subscribers = subscriber_counts(scenario, options.wait_for)
+    external = options.controller == EXTERNAL_CONTROLLER
+    dynamics_subscribers, command_subscribers = subscriber_counts(scenario, options.wait_for, external)
     timeout = float(options.wait_timeout_s)
-    return [
-        node("recorder", recorder),
+    dynamics: Parameters = {
+        "scenario": scenario_file,
+        "subscribers": subscriber_entries(dynamics_subscribers),
+        "expected_event_requests": len(scenario.events),
+        "startup_timeout": timeout,
+        "command_timeout": timeout,
+        "progress_interval": 0.5,
+    }
+    controller = [
         node(
             "controller_node",
             {"scenario": scenario_file, "command_subscribers": command_subscribers, "hold_timeout": timeout},
-        ),
-        node("capture_event_node", {"scenario": scenario_file}),
-        node(
-            "dynamics_node",
-            {
-                "scenario": scenario_file,
-                "subscribers": subscriber_entries(dynamics_subscribers),
-                "expected_event_requests": len(scenario.events),
-                "startup_timeout": timeout,
-                "command_timeout": timeout,
-                "progress_interval": 0.5,
-            },
-        ),
+        )
     ]
+    if external:
+        # The user's controller does not wait for the command's subscribers as controller_node does: the
+        # dynamics node waits for them (itself, the recorder) and for that controller's publisher.
+        dynamics["subscribers"] = subscriber_entries({**dynamics_subscribers, topics.COMMAND.name: command_subscribers})
+        dynamics["publishers"] = subscriber_entries({topics.COMMAND.name: 1})
+        controller = []
+    return [
+        node("recorder", recorder),
+        *controller,
+        node("capture_event_node", {"scenario": scenario_file}),
+        node("dynamics_node", dynamics),
+    ]
+
+
+def external_controller_wait(timeout_s: float) -> str:
+    """What ``tether sim --controller external`` tells the user it waits for, and for how long."""
+    bound = "with no limit" if not timeout_s else f"up to {timeout_s:g} s (--wait-timeout)"
+    return (
+        f"--controller external: waiting {bound} for your controller, a publisher of {topics.COMMAND.type_name} "
+        f"on {topics.COMMAND.name}; it answers the {topics.STATE.type_name} of step k on {topics.STATE.name} "
+        f"with the command of step k + 1"
+    )
 
 
 def _stop_all(processes: Sequence[NodeProcess]) -> dict[str, int | None]:
@@ -317,6 +343,8 @@ def run_processes(
             announce(domain.describe())
             for topic in options.wait_for:
                 announce(f"waiting up to {options.wait_timeout_s:g} s for a subscriber on {topic} (--wait-for)")
+            if options.controller == EXTERNAL_CONTROLLER:
+                announce(external_controller_wait(options.wait_timeout_s))
         return _run(scenario_path, scenario, output, progress, options, domain, stop_request)
 
 

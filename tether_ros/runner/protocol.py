@@ -26,6 +26,10 @@ EARLY_END_STATUSES = (EXIT_END_STOP, EXIT_EVENT_REFUSED)
 DEFAULT_WAIT_TIMEOUT_S = 60.0
 """Wall seconds a node waits for subscribers, event requests or a command before it gives up."""
 
+CONTROLLERS = ("internal", "external")
+"""``tether sim --controller``: controller_node, or none of ours (the user's own node closes the loop)."""
+EXTERNAL_CONTROLLER = CONTROLLERS[1]
+
 OUTCOME_PREFIX = "OUTCOME "
 PROGRESS_PREFIX = "PROGRESS "
 

@@ -1,0 +1,82 @@
+"""pd_spin_controller: a PD law on the tether's inertial spin rate, as an external tether_ros controller.
+
+Run with ``tether sim SCENARIO --controller external`` in the same ROS domain. Lockstep: the dynamics node
+publishes the TetherState of step k and waits for a TetherCommand with ``step = k + 1``. A state whose
+``event_count`` exceeds the event reports seen so far is held until they arrive (a controller that switches
+on events must do so at the same step in every run), and so is one published before the command has a
+subscriber (a command sent before discovery would be lost).
+"""
+
+from __future__ import annotations
+
+import sys
+
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from tether_msgs.msg import PayloadEventReport, TetherCommand, TetherState
+
+STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+LATCHED = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+RETRY_PERIOD_S = 0.01
+
+
+class PdSpinController(Node):
+    def __init__(self) -> None:
+        super().__init__("pd_spin_controller")
+        self.target = self.declare_parameter("target_spin_rate", 0.002).value  # rad/s, inertial
+        self.kp = self.declare_parameter("kp", 1.0e12).value  # N m per rad/s
+        self.kd = self.declare_parameter("kd", 1.0e12).value  # N m per rad/s^2 (on the measured rate)
+        self.tau_max = self.declare_parameter("tau_max", 25.0e6).value  # N m
+        self.reports = 0
+        self.held: TetherState | None = None
+        self.previous: tuple[float, float] | None = None  # (time s, spin rate rad/s) of the last state answered
+        self.publisher = self.create_publisher(TetherCommand, "/tether/command", STREAM)
+        self.create_subscription(TetherState, "/tether/state", self.on_state, STREAM)
+        self.create_subscription(PayloadEventReport, "/tether/events", self.on_event, LATCHED)
+        self.create_timer(RETRY_PERIOD_S, self.answer)  # wall time: simulated time waits for this command
+
+    def on_event(self, report: PayloadEventReport) -> None:
+        self.reports += 1
+        self.answer()
+
+    def on_state(self, state: TetherState) -> None:
+        self.held = state
+        self.answer()
+
+    def answer(self) -> None:
+        state = self.held
+        if state is None or state.event_count > self.reports or self.publisher.get_subscription_count() == 0:
+            return
+        self.held = None
+        now = state.header.stamp.sec + state.header.stamp.nanosec * 1e-9
+        rate_change = 0.0
+        if self.previous is not None and now > self.previous[0]:
+            rate_change = (state.spin_rate - self.previous[1]) / (now - self.previous[0])
+        self.previous = (now, state.spin_rate)
+        torque = self.kp * (self.target - state.spin_rate) - self.kd * rate_change
+        command = TetherCommand()
+        command.header.stamp = state.header.stamp
+        command.header.frame_id = state.header.frame_id
+        command.step = state.step + 1
+        command.motor_torque = max(-self.tau_max, min(self.tau_max, torque))
+        command.axial_force = 0.0
+        command.mode = "pd_spin_rate"
+        self.publisher.publish(command)
+
+
+def main(args: list[str] | None = None) -> int:
+    rclpy.init(args=args)
+    node = PdSpinController()
+    try:
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

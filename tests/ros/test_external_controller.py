@@ -1,0 +1,99 @@
+"""`tether sim --controller external`: the user's own controller closes the lockstep loop."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from tether_ros import topics
+from tether_ros.bags.analysis import read_topic
+from tether_ros.core.scenario import load_scenario
+
+from tests.ros.processes import start_python
+from tests.ros.sim_runs import short_scenario, state_messages, tether
+
+EXAMPLE_NODE = "examples/pd_spin_controller/pd_spin_controller/node.py"
+
+
+def _stop(peer: subprocess.Popen[str]) -> str:
+    peer.terminate()
+    try:
+        return peer.communicate(timeout=10)[1]
+    except subprocess.TimeoutExpired:
+        peer.kill()
+        return peer.communicate()[1]
+
+
+def test_an_external_controller_sending_the_constant_commands_records_the_states_of_controller_node(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario_path = short_scenario(tmp_path, "s3_motorised_circular", duration_s=100.0)
+    controller = load_scenario(scenario_path).controller
+    assert list(controller.modes) == ["constant"]
+    result = tether("sim", str(scenario_path), "-o", str(tmp_path / "internal"), environment=ros_environment)
+    assert result.returncode == 0, result.stderr
+    peer = start_python(
+        ["-m", "tests.ros.constant_controller_peer", repr(controller.motor_torque), repr(controller.axial_force)],
+        ros_environment,
+    )
+    try:
+        result = tether(
+            "sim", str(scenario_path), "-o", str(tmp_path / "external"), "--controller", "external",
+            environment=ros_environment,
+        )  # fmt: skip
+    finally:
+        peer_log = _stop(peer)
+    assert result.returncode == 0, result.stderr + peer_log
+    assert "a publisher of tether_msgs/msg/TetherCommand on /tether/command" in result.stderr
+    assert "up to 60 s (--wait-timeout)" in result.stderr
+    internal = state_messages(tmp_path / "internal")
+    assert len(internal) == 21
+    assert state_messages(tmp_path / "external") == internal
+
+
+def test_without_a_controller_the_external_run_gives_up_after_the_wait_timeout_naming_the_topic(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario_path = short_scenario(tmp_path, "s3_motorised_circular", duration_s=100.0)
+    result = tether(
+        "sim", str(scenario_path), "-o", str(tmp_path / "bag"), "--controller", "external", "--wait-timeout", "2",
+        environment=ros_environment,
+    )  # fmt: skip
+    assert result.returncode == 1
+    assert "gave up after 2 s" in result.stderr
+    assert "publishers of tether_msgs/msg/TetherCommand on /tether/command 0/1" in result.stderr
+
+
+def test_an_external_controller_is_refused_for_a_headless_run(tmp_path: Path, ros_environment: dict[str, str]) -> None:
+    scenario_path = short_scenario(tmp_path, "s3_motorised_circular", duration_s=100.0)
+    result = tether(
+        "sim", str(scenario_path), "-o", str(tmp_path / "bag"), "--controller", "external", "--headless",
+        environment=ros_environment,
+    )  # fmt: skip
+    assert result.returncode == 2
+    assert "--controller external needs DDS" in result.stderr
+
+
+def test_the_example_pd_controller_reaches_its_target_spin_rate_in_the_loop(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario_path = short_scenario(tmp_path, "s3_motorised_circular", duration_s=1500.0)
+    target = 0.002
+    peer = start_python(
+        [EXAMPLE_NODE, "--ros-args", "-p", f"target_spin_rate:={target}"], ros_environment
+    )
+    try:
+        result = tether(
+            "sim", str(scenario_path), "-o", str(tmp_path / "bag"), "--controller", "external",
+            environment=ros_environment,
+        )  # fmt: skip
+    finally:
+        peer_log = _stop(peer)
+    assert result.returncode == 0, result.stderr + peer_log
+    spin_rate = read_topic(tmp_path / "bag", topics.STATE.name).column("spin_rate")
+    assert spin_rate[0] == pytest.approx(0.00111, rel=0.01)
+    assert max(abs(rate - target) for rate in spin_rate[-20:]) < 0.02 * target
+    commands = read_topic(tmp_path / "bag", topics.COMMAND.name)
+    assert set(commands.column("mode")) == {"pd_spin_rate"}
