@@ -54,7 +54,7 @@ def declare(
 
 def scenario_parameter(node: Node) -> Scenario:
     """Declare and load the ``scenario`` parameter (path of the scenario YAML every node reads)."""
-    path = declare(node, "scenario", "", "path of the scenario YAML file (shared/architecture.md, Scenarios)")
+    path = declare(node, "scenario", "", "path of the scenario YAML file (docs/architecture.md, Scenarios)")
     if not path:
         raise NodeConfigurationError("parameter 'scenario' is required: the path of a scenario YAML file")
     try:
