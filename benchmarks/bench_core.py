@@ -2,7 +2,7 @@
 
 Integrates S4 at rtol = 1e-10 twice in the same run: with the hand-derived equations
 (tether_ros.core.dynamics) and with a direct sympy derivation of the same Lagrangian, lambdified,
-whose mass matrix is solved numerically at every evaluation (tether_ros.core.sympy_reference). Prints
+whose mass matrix is solved numerically at every evaluation (tether_ros.validation.sympy_reference). Prints
 evaluations, microseconds per evaluation (integrator overhead included), simulated seconds per wall
 second, the speed ratio, and how closely the final states agree. Timings are printed, never asserted.
 """
@@ -31,8 +31,8 @@ from tether_ros.core.model import (
 )
 from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.state import Controls, MotionState, StateLayout
-from tether_ros.core.sympy_reference import derive_reference
 from tether_ros.core.tether import FloatArray, UniformTether
+from tether_ros.validation.sympy_reference import derive_reference
 
 DURATION_S = 86_400.0
 TORQUE_NM = 5e6

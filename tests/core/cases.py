@@ -15,8 +15,8 @@ from tether_ros.core.model import (
     TetherModel,
 )
 from tether_ros.core.state import MotionState
-from tether_ros.core.sun2017 import SUN_TABLE_1
 from tether_ros.core.tether import UniformTether
+from tether_ros.validation.sun2017 import SUN_TABLE_1
 
 CARTMELL_HALF_LENGTH = 50_000.0
 CARTMELL_PAYLOAD = 1000.0

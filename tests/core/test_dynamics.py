@@ -15,7 +15,7 @@ from tether_ros.core.dynamics import (
 )
 from tether_ros.core.model import Configuration, MotorReaction, Outrigger
 from tether_ros.core.state import Controls, MotionState, StateLayout
-from tether_ros.core.sympy_reference import derive_reference
+from tether_ros.validation.sympy_reference import derive_reference
 
 from tests.core.cases import cartmell_config, sun_config
 

@@ -31,7 +31,6 @@ from tether_ros.core.outputs import derived_outputs
 from tether_ros.core.released import ReleasedBodyState
 from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.state import Controls, MotionState
-from tether_ros.core.sun2017 import SUN_TABLE_1
 from tether_ros.core.tether import FloatArray
 from tether_ros.core.triggers import PerigeeTrigger
 from tether_ros.core.velocities import (
@@ -42,6 +41,7 @@ from tether_ros.core.velocities import (
     VelocityParameterError,
     payload_velocity,
 )
+from tether_ros.validation.sun2017 import SUN_TABLE_1
 
 from tests.core.cases import (
     CARTMELL_HALF_LENGTH,

@@ -19,11 +19,11 @@ from tether_ros.core.integrator import IntegratorSettings, StepStatus, advance
 from tether_ros.core.kinematics import com_position, com_velocity
 from tether_ros.core.model import ActuatorLimits, Configuration, MotorReaction
 from tether_ros.core.rigid import RigidPlant
-from tether_ros.core.simulation import simulate
 from tether_ros.core.state import Controls, MotionState, StateLayout
 from tether_ros.core.triggers import AlignmentTrigger, ConditionTrigger, PerigeeTrigger, TimeTrigger
 
 from tests.core.cases import cartmell_config, hanging_state, s4_state
+from tests.core.simulation import simulate
 
 Z_MAX = 5000.0
 

@@ -13,11 +13,11 @@ from tether_ros.core.dynamics import angular_momentum, kinetic_energy, potential
 from tether_ros.core.integrator import advance
 from tether_ros.core.model import Configuration, MotorReaction, Outrigger
 from tether_ros.core.rigid import RigidPlant
-from tether_ros.core.simulation import simulate
 from tether_ros.core.state import Controls, MotionState, StateLayout
-from tether_ros.core.sympy_reference import derive_reference
+from tether_ros.validation.sympy_reference import derive_reference
 
 from tests.core.cases import cartmell_config, hanging_state, s4_state
+from tests.core.simulation import simulate
 
 ONE_DAY = 86_400.0
 OUTRIGGER = Outrigger(counter_mass=2000.0, half_length=20_000.0, line_density=0.05)

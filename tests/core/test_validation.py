@@ -16,10 +16,10 @@ from tether_ros.core.integrator import advance
 from tether_ros.core.model import Configuration
 from tether_ros.core.outputs import derived_outputs
 from tether_ros.core.rigid import RigidPlant
-from tether_ros.core.simulation import simulate
 from tether_ros.core.state import Controls, MotionState
 
 from tests.core.cases import CARTMELL_HALF_LENGTH, cartmell_config, hanging_state, s4_state
+from tests.core.simulation import simulate
 
 GJ = 1e9
 

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 
 from tether_ros.bags.errors import BagError
 from tether_ros.cli.errors import UsageError
-from tether_ros.core.errors import ModelParameterError, StateValueError
+from tether_ros.core.errors import CoreError
 from tether_ros.runner.progress import Progress
 from tether_ros.runner.protocol import CONTROLLERS, DEFAULT_WAIT_TIMEOUT_S, EXTERNAL_CONTROLLER
 
@@ -115,7 +115,7 @@ def sim(args: argparse.Namespace) -> int:
             raise UsageError(f"{error} (or run with --headless, which needs no ROS)") from None
         except DomainUnavailableError as error:
             raise UsageError(str(error)) from None
-    except (ModelParameterError, StateValueError) as error:
+    except CoreError as error:
         raise UsageError(f"invalid scenario {args.scenario}: {error}") from None
     except BagError as error:
         raise UsageError(str(error)) from None

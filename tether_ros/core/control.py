@@ -21,13 +21,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from tether_ros.core.errors import CoreError
 from tether_ros.core.model import ActuatorLimits
 
 END_STOP_MARGIN = 0.95
 """The axial target is kept within this fraction of ``z_max``, so the hold point is never at a stop."""
 
 
-class ControlError(ValueError):
+class ControlError(CoreError, ValueError):
     """A controller configured with values it cannot use; the message names the parameter."""
 
 

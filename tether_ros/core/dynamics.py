@@ -11,7 +11,8 @@ spin). In them the kinetic energy of physics.md section 4 has the mass matrix
 
 (``I = S2 + I_spin``), whose tether and axial rows couple only to (R, theta): a Schur complement onto
 that 2 x 2 block solves it in closed form, with no linear-algebra call. The generalised forces
-transform as ``Q_v = A^-T Q_q``; sympy_reference.py derives the same equations independently.
+transform as ``Q_v = A^-T Q_q``; tether_ros/validation/sympy_reference.py derives
+the same equations independently.
 """
 
 from __future__ import annotations

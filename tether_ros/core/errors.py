@@ -1,9 +1,16 @@
-"""Exception classes of the core; each names the offending parameter or request."""
+"""Exception classes of the core; each names the offending parameter or request.
+
+Every error the core raises on purpose derives from :class:`CoreError`, so a front end catches them once.
+"""
 
 from __future__ import annotations
 
 
-class ParameterError(ValueError):
+class CoreError(Exception):
+    """Root of the core's errors: a value, a request or an integration the core refuses or cannot finish."""
+
+
+class ParameterError(CoreError, ValueError):
     """Base of the errors that name one bad value: ``parameter``, ``value`` and the unmet requirement."""
 
     def __init__(self, parameter: str, value: object, requirement: str) -> None:
@@ -33,7 +40,7 @@ class TriggerParameterError(ParameterError):
     """A trigger is given a value it cannot use."""
 
 
-class IntegrationFailedError(RuntimeError):
+class IntegrationFailedError(CoreError, RuntimeError):
     """The ODE solver gave up; its message and the time it reached are kept."""
 
     def __init__(self, message: str, time: float) -> None:
@@ -41,7 +48,7 @@ class IntegrationFailedError(RuntimeError):
         super().__init__(f"integration failed at t = {time} s: {message}")
 
 
-class EventRefusedError(ValueError):
+class EventRefusedError(CoreError, ValueError):
     """A payload event cannot be applied to the current configuration."""
 
     def __init__(self, parameter: str, reason: str) -> None:

@@ -15,7 +15,7 @@ from typing import Any
 
 from tether_ros.core.build import RunSetup
 from tether_ros.core.control import ControlInputs
-from tether_ros.core.errors import EventRefusedError
+from tether_ros.core.errors import CoreError, EventRefusedError
 from tether_ros.core.events import EventReport
 from tether_ros.core.integrator import Stepper, StepStatus
 from tether_ros.core.outputs import TetherOutputs
@@ -37,7 +37,7 @@ class RunStatus(StrEnum):
     """An event could not be applied when its trigger came: the run would no longer be the one asked for."""
 
 
-class RunFinishedError(RuntimeError):
+class RunFinishedError(CoreError, RuntimeError):
     """A step was asked of a run that has already ended."""
 
 

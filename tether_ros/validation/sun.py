@@ -1,7 +1,7 @@
 """S7 to S9: capture of two payloads at perigee (Sun et al. 2017, paper 000), and 30,000 s after it.
 
 The capture itself is compared with the paper's figures (Figs. 6, 7, 9 to 11) and its closed forms
-(``tether_ros.core.reports.sun_formulas``); the motion after it with Figs. 12 to 19, as differences from
+(``tether_ros.validation.event_tables.sun_formulas``); the motion after it with Figs. 12 to 19, as differences from
 the ideal-capture run S7 (the paper differences against the MMET without capture, on the same orbit as
 the ideal capture). The size of those differences is checked against the two-body propagation of the
 osculating orbits right after capture, which is what they must be for a tether of 10 km on 8,544 km.
@@ -17,15 +17,15 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from tether_ros.core.orbits import propagate_kepler
-from tether_ros.core.reports import SunFormulas, sun_formulas
-from tether_ros.core.sun2017 import SUN_TABLE_1
 from tether_ros.validation import figures
 from tether_ros.validation import published as pub
 from tether_ros.validation.checks import Absolute, CaseResult, Check, FigureFile
 from tether_ros.validation.data import FloatArray, RunData, RunSet, initial_events
 from tether_ros.validation.definition import CaseDefinition
+from tether_ros.validation.event_tables import SunFormulas, sun_formulas
 from tether_ros.validation.runs import RunSpec, scenario_spec, with_capture_errors
 from tether_ros.validation.signals import extreme
+from tether_ros.validation.sun2017 import SUN_TABLE_1
 
 IDEAL = "s7_capture_ideal"
 MAGNITUDE_ERRORS = (0.05, 0.2, 0.8)
