@@ -228,3 +228,12 @@ def test_a_toy_pendulum_runs_through_the_run_loop_events_and_the_bag_writer(tmp_
         states = [decoder.decode(message.data) for _, _, message in make_reader(stream).iter_messages()]
     assert len(states) == 121
     assert states[-1][psi] == run.state.psi
+
+
+def test_the_core_public_api_names_resolve_to_their_modules() -> None:
+    import tether_ros.core as core
+
+    for name in core.__all__:
+        assert getattr(core, name).__name__ == name
+    assert isinstance(core.RigidPlant(build_run(load_scenario(SCENARIOS / "s1_hanging.yaml")).configuration),
+                      core.RigidPlant)  # fmt: skip

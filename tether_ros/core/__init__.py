@@ -1,0 +1,61 @@
+"""The simulator's core: tether models behind one plant interface, the integration driver and the run loop.
+
+The public API, importable from here (each name is loaded from its module on first use, so importing one
+module of the core does not import the rest):
+
+- the seam: :class:`Plant`, :class:`StateLayout`, :class:`EndStop`, :class:`Outcome` (``plant.py``) and
+  the rigid model, :class:`RigidPlant` (``rigid.py``), with its :class:`Configuration` and
+  :class:`MotionState`;
+- running: :func:`build_run` (a scenario to core objects), :class:`Run`, :class:`RunStatus`,
+  :class:`Controls`, :class:`Controller`;
+- integrating: :class:`IntegratorSettings`, :func:`advance`, :class:`Stepper`, :class:`StepStatus`;
+- events and triggers: :class:`Capture`, :class:`Release`, :class:`EventKind`, :class:`EventReport`,
+  :class:`TimeTrigger`, :class:`PerigeeTrigger`, :class:`AlignmentTrigger`, :class:`ConditionTrigger`;
+- outputs: :class:`TetherOutputs`, :class:`OrbitElements`;
+- errors: :class:`CoreError`, the root of every error the core raises on purpose.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_MODULES = {
+    "Plant": "plant",
+    "StateLayout": "plant",
+    "EndStop": "plant",
+    "Outcome": "plant",
+    "RigidPlant": "rigid",
+    "Configuration": "model",
+    "MotionState": "state",
+    "Controls": "state",
+    "build_run": "build",
+    "Run": "run",
+    "RunStatus": "run",
+    "Controller": "control",
+    "IntegratorSettings": "integrator",
+    "advance": "integrator",
+    "Stepper": "integrator",
+    "StepStatus": "integrator",
+    "Capture": "events",
+    "Release": "events",
+    "EventKind": "events",
+    "EventReport": "events",
+    "TimeTrigger": "triggers",
+    "PerigeeTrigger": "triggers",
+    "AlignmentTrigger": "triggers",
+    "ConditionTrigger": "triggers",
+    "TetherOutputs": "outputs",
+    "OrbitElements": "orbits",
+    "CoreError": "errors",
+}
+"""Each public name and the module of the core that defines it."""
+
+__all__ = sorted(_MODULES)
+
+
+def __getattr__(name: str) -> Any:
+    module = _MODULES.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(f"{__name__}.{module}"), name)
