@@ -19,6 +19,7 @@ from rclpy.exceptions import ParameterException
 from rclpy.executors import Executor, SingleThreadedExecutor
 from rclpy.node import Node
 
+from tether_ros.core.errors import CoreError
 from tether_ros.core.scenario import Scenario, ScenarioError, load_scenario
 from tether_ros.runner.protocol import EXIT_OK, EXIT_USAGE, OUTCOME_PREFIX
 
@@ -127,7 +128,10 @@ def run_node(
     # the events executor dispatches in C++, several times faster than SingleThreadedExecutor.
     executor = make_executor()
     try:
-        node = make_node()
+        try:
+            node = make_node()
+        except (ScenarioError, CoreError) as error:  # what the model refuses while the node builds it
+            raise NodeConfigurationError(f"parameter 'scenario': {error}") from None
         executor.add_node(node)
         while rclpy.ok() and not stop_requested and getattr(node, "exit_code", None) is None:
             executor.spin_once(timeout_sec=0.1)
