@@ -7,6 +7,8 @@
 #   make demo       the cislunar exchange of scenarios/demo.yaml through every node into bags/demo
 #   make sweep-demo 40 cases of the demo's Monte Carlo (sweeps/demo_monte_carlo.yaml) on Dask into bags/sweep_demo
 #   make report     run every validation case and write docs/validation/report.md with its figures
+#   make fuzz       the long fuzz campaign: tests/fuzz with many more examples, then mutated scenarios
+#                   and damaged bags through the command line, counted per outcome (several minutes)
 #
 # pytest runs on PYTEST_JOBS processes (pytest-xdist; 0: in this process), each test module whole on
 # one of them, so that its module-scoped fixtures are built once, and the ROS tests one after another
@@ -25,6 +27,8 @@ SHELL := /bin/bash
 PYTHON ?= python3.11
 PYTEST_ARGS ?=
 PYTEST_JOBS ?= 2
+FUZZ_SCENARIOS ?= 500
+FUZZ_BAGS ?= 200
 
 ROOT := $(abspath .)
 VENV := $(ROOT)/.venv
@@ -52,7 +56,7 @@ FAST_TESTS := -m "not slow and not ros"
 # the venv's environment; colcon chains them into install/setup.*, as it would /opt/ros/jazzy's.
 VENV_SETUP_SCRIPTS := $(VENV)/local_setup.sh $(VENV)/local_setup.bash
 
-.PHONY: venv build lint typecheck test test-fast bench demo report clean distclean constraints
+.PHONY: venv build lint typecheck test test-fast bench demo report clean distclean constraints fuzz
 
 # A stamp stands for its product: forget it when the product is gone (e.g. install/ was removed).
 ifeq ($(wildcard $(VENV_PYTHON)),)
@@ -144,6 +148,15 @@ sweep-demo: build
 	@rm -rf bags/sweep_demo
 	@$(ENV) && ./tether sweep sweeps/demo_monte_carlo.yaml --output bags/sweep_demo --samples 40
 	@cat bags/sweep_demo/summary.md
+
+# The property tests with HYPOTHESIS_PROFILE=campaign, then the two command-line campaigns; each prints
+# its counts per outcome (ran or ok, refused, traceback, hang, other). Fails if any campaign does.
+fuzz: build
+	@$(ENV); failed=""; \
+	HYPOTHESIS_PROFILE=campaign python -m pytest -n $(PYTEST_JOBS) -q -p no:cacheprovider tests/fuzz || failed="$$failed tests/fuzz"; \
+	python scripts/fuzz_scenarios.py --count $(FUZZ_SCENARIOS) || failed="$$failed scenarios"; \
+	python scripts/fuzz_bags.py --count $(FUZZ_BAGS) || failed="$$failed bags"; \
+	if [ -n "$$failed" ]; then echo "make fuzz: FAILED:$$failed" >&2; exit 1; fi
 
 # Every case of shared/validation.md, headless on 2 processes (a few minutes); bags go to a temporary
 # directory. Replaces only the files of its previous generation in docs/validation/.
