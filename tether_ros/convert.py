@@ -18,6 +18,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from tether_ros.core.control import Command
+from tether_ros.core.enumerations import EVENT_KINDS, TRIGGERS, VELOCITY_MODES
 from tether_ros.core.events import EventReport
 from tether_ros.core.orbits import OrbitElements
 from tether_ros.core.outputs import TetherOutputs
@@ -175,14 +176,6 @@ def fill_rclpy(message: Any, fields: Mapping[str, Any]) -> Any:
     return message
 
 
-EVENT_KINDS = ("capture", "loss", "release")
-"""PayloadEventRequest.KIND_* in order of their values."""
-EVENT_TRIGGERS = ("time", "perigee", "end1_up", "end1_down")
-"""PayloadEventRequest.TRIGGER_* in order of their values."""
-VELOCITY_MODES = ("inertial", "relative", "ideal", "arrival_orbit")
-"""PayloadEventRequest.VELOCITY_* in order of their values."""
-
-
 def event_request_fields(event: Event, time_ns: int) -> Fields:
     """``tether_msgs/msg/PayloadEventRequest`` for a scheduled event of the scenario (NaN: not given)."""
     velocity = event.velocity
@@ -193,7 +186,7 @@ def event_request_fields(event: Event, time_ns: int) -> Fields:
         "group": event.group,
         "kind": EVENT_KINDS.index(event.kind),
         "end": event.end,
-        "trigger": EVENT_TRIGGERS.index(event.trigger),
+        "trigger": TRIGGERS.index(event.trigger),
         "time": event.time,
         "mass": math.nan if event.mass is None else event.mass,
         "fraction": math.nan if event.fraction is None else event.fraction,
@@ -226,7 +219,7 @@ def event_from_request(message: Any) -> Event:
         "id": message.id,
         "kind": kind,
         "end": int(message.end),
-        "trigger": index(EVENT_TRIGGERS, message.trigger, "trigger"),
+        "trigger": index(TRIGGERS, message.trigger, "trigger"),
         "time": float(message.time),
         "group": message.group,
         "add_mass": bool(message.add_mass),

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from tether_ros.core.enumerations import CONTROLLER_MODES
 from tether_ros.core.errors import CoreError
 from tether_ros.core.model import ActuatorLimits
 
@@ -87,7 +88,7 @@ class ControllerConfig:
     limits: ActuatorLimits = field(default_factory=ActuatorLimits)
 
     def __post_init__(self) -> None:
-        known = {"constant", "spin_rate", "axial_reset"}
+        known = set(CONTROLLER_MODES)
         for modes in (self.modes, *self.on_event.values()):
             for mode in modes:
                 if mode not in known:

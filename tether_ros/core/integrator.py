@@ -31,13 +31,14 @@ from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
 from scipy.optimize import brentq
 
 from tether_ros.core.checks import require_finite, require_positive
+from tether_ros.core.enumerations import INTEGRATOR_METHODS, IntegratorMethod
 from tether_ros.core.errors import IntegrationFailedError, IntegratorSettingsError, StateValueError
 from tether_ros.core.plant import EndStop, Plant, StateLayout, StateT
 from tether_ros.core.state import Controls
 from tether_ros.core.tether import FloatArray
 from tether_ros.core.triggers import RootTrigger, TimeTrigger, Trigger, arming_time, trigger_condition
 
-SOLVERS: dict[str, type[OdeSolver]] = {
+SOLVERS: dict[IntegratorMethod, type[OdeSolver]] = {
     "DOP853": DOP853,
     "RK45": RK45,
     "RK23": RK23,
@@ -45,8 +46,8 @@ SOLVERS: dict[str, type[OdeSolver]] = {
     "BDF": BDF,
     "LSODA": LSODA,
 }
-"""The integrator methods: scipy's solver class for each name a scenario may give."""
-METHODS = tuple(SOLVERS)
+"""The integrator methods: scipy's solver class for each name of :data:`INTEGRATOR_METHODS`."""
+METHODS = INTEGRATOR_METHODS
 
 EVENT_TOLERANCE = 4.0 * float(np.finfo(float).eps)
 """brentq's xtol and rtol on an event root: solve_ivp's, so located events agree with it to the bit."""
@@ -59,7 +60,7 @@ TIME_RESOLUTION_S = 1e-9
 class IntegratorSettings:
     """Solver method and tolerances."""
 
-    method: str = "DOP853"
+    method: IntegratorMethod = "DOP853"
     rtol: float = 1e-10
     atol: float = 1e-12
     """Absolute tolerance of every component of the state vector not in ``component_atol`` (SI units)."""

@@ -25,6 +25,14 @@ from pydantic import (
 )
 
 from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
+from tether_ros.core.enumerations import ControllerMode as ControllerModeName
+from tether_ros.core.enumerations import (
+    EventKindName,
+    IntegratorMethod,
+    MotorReactionName,
+    TriggerName,
+    VelocityMode,
+)
 from tether_ros.core.orbits import EARTH_RADIUS_M
 from tether_ros.core.tether import TaperedTether, tapered_subspan_mass
 
@@ -225,7 +233,7 @@ class Outrigger(_Section):
     """kg/m, bounded as a tether's (density times cross-section)."""
 
 
-MotorReaction = Literal["inertial", "lvlh", "outrigger"]
+MotorReaction = MotorReactionName
 
 
 class Actuators(_Section):
@@ -301,7 +309,7 @@ class InitialState(_Section):
         return self
 
 
-ControllerMode = Literal["constant", "spin_rate", "axial_reset"]
+ControllerMode = ControllerModeName
 
 
 class SpinRateGains(_Section):
@@ -331,7 +339,7 @@ class Controller(_Section):
     axial_force: Finite = 0.0
     spin_rate: SpinRateGains | None = None
     axial_reset: AxialResetGains = AxialResetGains()
-    on_event: dict[Literal["capture", "loss", "release"], list[ControllerMode]] = Field(default_factory=dict)
+    on_event: dict[EventKindName, list[ControllerMode]] = Field(default_factory=dict)
 
     @model_validator(mode="after")
     def _gains_present(self) -> Controller:
@@ -344,7 +352,7 @@ class Controller(_Section):
 
 
 class Velocity(_Section):
-    mode: Literal["inertial", "relative", "ideal", "arrival_orbit"]
+    mode: VelocityMode
     vector: Vector2 | None = None
     dv: Speed = 0.0
     alpha: Annotated[float, Field(gt=-0.5 * math.pi, lt=0.5 * math.pi, allow_inf_nan=False)] = 0.0
@@ -362,9 +370,9 @@ class Velocity(_Section):
 
 class Event(_Section):
     id: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")]
-    kind: Literal["capture", "loss", "release"]
+    kind: EventKindName
     end: Literal[1, 2]
-    trigger: Literal["time", "perigee", "end1_up", "end1_down"] = "time"
+    trigger: TriggerName = "time"
     time: Instant = 0.0
     group: str = ""
     mass: Mass | None = None
@@ -394,7 +402,7 @@ class Event(_Section):
 
 
 class Integrator(_Section):
-    method: Literal["DOP853", "RK45", "Radau", "LSODA"] = "DOP853"
+    method: IntegratorMethod = "DOP853"
     rtol: Annotated[float, Field(ge=MIN_RTOL, lt=1.0, allow_inf_nan=False)] = 1e-10
     atol: Annotated[float, Field(ge=MIN_ATOL, le=MAX_ATOL, allow_inf_nan=False)] = 1e-12
 

@@ -1,0 +1,35 @@
+"""One table per enumeration the layers share: the scenario schema, the core, the converters and the nodes.
+
+Each is a ``Literal`` type (for the schema and the type checker) and the tuple of its names in the order of
+the integer codes the messages carry (``PayloadEventRequest.KIND_*``, ``TRIGGER_*``, ``VELOCITY_*``;
+``tests/core/test_enumerations.py`` ties them to the ``.msg`` constants). Nothing here imports numpy or
+scipy, so the schema and the bag tools load it for free.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, get_args
+
+EventKindName = Literal["capture", "loss", "release"]
+EVENT_KINDS: tuple[EventKindName, ...] = get_args(EventKindName)
+"""``PayloadEventRequest.KIND_*`` in order of their values."""
+
+TriggerName = Literal["time", "perigee", "end1_up", "end1_down"]
+TRIGGERS: tuple[TriggerName, ...] = get_args(TriggerName)
+"""``PayloadEventRequest.TRIGGER_*`` in order of their values."""
+
+VelocityMode = Literal["inertial", "relative", "ideal", "arrival_orbit"]
+VELOCITY_MODES: tuple[VelocityMode, ...] = get_args(VelocityMode)
+"""``PayloadEventRequest.VELOCITY_*`` in order of their values."""
+
+IntegratorMethod = Literal["DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA"]
+INTEGRATOR_METHODS: tuple[IntegratorMethod, ...] = get_args(IntegratorMethod)
+"""scipy's solver classes by name (``tether_ros.core.integrator.SOLVERS``)."""
+
+ControllerMode = Literal["constant", "spin_rate", "axial_reset"]
+CONTROLLER_MODES: tuple[ControllerMode, ...] = get_args(ControllerMode)
+"""The control laws a controller combines (``tether_ros.core.control``)."""
+
+MotorReactionName = Literal["inertial", "lvlh", "outrigger"]
+MOTOR_REACTIONS: tuple[MotorReactionName, ...] = get_args(MotorReactionName)
+"""Where the motor torque's reaction goes (``tether_ros.core.model.MotorReaction``)."""
