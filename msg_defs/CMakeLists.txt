@@ -5,6 +5,10 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
+find_package(builtin_interfaces REQUIRED)
+# The generated action code needs action_msgs (GoalInfo, GoalStatus) and unique_identifier_msgs (its UUID).
+find_package(action_msgs REQUIRED)
+find_package(unique_identifier_msgs REQUIRED)
 
 # The ROS 2 Jazzy wheels on PyPI export targets (<pkg>::<pkg>__rosidl_generator_py) whose
 # INTERFACE_INCLUDE_DIRECTORIES name the wheel build machine's interpreter, e.g.
@@ -52,7 +56,9 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ReleasedBody.msg"
   "msg/TetherCommand.msg"
   "msg/TetherState.msg"
-  DEPENDENCIES std_msgs geometry_msgs
+  "srv/RequestPayloadEvent.srv"
+  "action/SpinTo.action"
+  DEPENDENCIES std_msgs geometry_msgs builtin_interfaces action_msgs unique_identifier_msgs
 )
 
 # rosidl_generate_interfaces may import further dependency targets; imported-target properties are

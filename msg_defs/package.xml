@@ -5,7 +5,8 @@
   <version>0.1.0</version>
   <description>
     Interfaces of the tether_ros motorised momentum exchange tether (MMET) simulator: tether state,
-    orbit elements, actuator commands, payload event requests and reports, released bodies.
+    orbit elements, actuator commands, payload event requests and reports, released bodies; the service
+    RequestPayloadEvent and the action SpinTo.
   </description>
   <maintainer email="tether_ros@example.invalid">tether_ros maintainers</maintainer>
   <license>Apache-2.0</license>
@@ -15,6 +16,9 @@
 
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>builtin_interfaces</depend>
+  <depend>action_msgs</depend>
+  <depend>unique_identifier_msgs</depend>
 
   <exec_depend>rosidl_default_runtime</exec_depend>
 

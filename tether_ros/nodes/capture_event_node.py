@@ -4,7 +4,9 @@ At start it publishes one request per scheduled event of the scenario (captures,
 time or on a trigger: perigee, end 1 up, end 1 down) on /tether/event_requests, reliable and transient
 local, so that a dynamics node started later still receives them; the dynamics node locates the exact
 instant. At run time, a request published on ``~/request`` is checked (kind, end, trigger, masses, finite
-velocities) and forwarded stamped with the current simulation time, or refused with the reason in the log.
+velocities, an id not requested before) and forwarded stamped with the current simulation time, or refused
+with the reason in the log. The service ``~/request_event`` (``tether_msgs/srv/RequestPayloadEvent``) does
+the same and answers whether the request was accepted, why not, and its id.
 It logs every applied event reported on /tether/events.
 """
 
@@ -16,6 +18,7 @@ from collections.abc import Sequence
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from tether_msgs.msg import PayloadEventReport, PayloadEventRequest
+from tether_msgs.srv import RequestPayloadEvent
 
 from tether_ros import convert, topics
 from tether_ros.bags.rclpy_qos import to_rclpy
@@ -24,6 +27,12 @@ from tether_ros.nodes.common import declare, run_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
 
 NODE_NAME = "capture_event_node"
+REQUEST_TOPIC = "~/request"
+REQUEST_SERVICE = "~/request_event"
+
+
+class RequestRefusedError(ValueError):
+    """An ad hoc event request that is not forwarded; the message says why."""
 
 PARAMETERS = (
     ("scenario", "path of the scenario YAML whose `events` are the schedule"),
@@ -39,7 +48,10 @@ class CaptureEventNode(Node):
         self.publisher = self.create_publisher(
             PayloadEventRequest, topics.EVENT_REQUESTS.name, to_rclpy(topics.EVENT_REQUESTS.qos)
         )
-        self.create_subscription(PayloadEventRequest, "~/request", self.on_ad_hoc, to_rclpy(topics.COMMAND.qos))
+        self.create_subscription(PayloadEventRequest, REQUEST_TOPIC, self.on_ad_hoc, to_rclpy(topics.COMMAND.qos))
+        self.create_service(RequestPayloadEvent, REQUEST_SERVICE, self.on_request_service)
+        # The dynamics node ignores a second request with an id it holds: refused here with the reason instead.
+        self.requested_ids = {event.id for event in scenario.events} if publish_schedule else set()
         self.create_subscription(PayloadEventReport, topics.EVENTS.name, self.on_report, to_rclpy(topics.EVENTS.qos))
         if publish_schedule:
             for event in scenario.events:
@@ -47,15 +59,38 @@ class CaptureEventNode(Node):
                 self.publisher.publish(convert.fill_rclpy(PayloadEventRequest(), fields))
             self.get_logger().info(f"published {len(scenario.events)} scheduled event requests")
 
-    def on_ad_hoc(self, message: PayloadEventRequest) -> None:
+    def forward(self, message: PayloadEventRequest) -> str:
+        """Check and forward an ad hoc request; its id. Raises RequestRefusedError saying why it is refused."""
         try:
             event = convert.event_from_request(message)
         except ScenarioError as error:
-            self.get_logger().error(f"refused: {error}")
-            return
+            raise RequestRefusedError(str(error)) from None
+        if event.id in self.requested_ids:
+            raise RequestRefusedError(f"event request {event.id!r}: id: already requested (ids must be unique)")
+        self.requested_ids.add(event.id)
         fields = convert.event_request_fields(event, self.get_clock().now().nanoseconds)
         self.publisher.publish(convert.fill_rclpy(PayloadEventRequest(), fields))
         self.get_logger().info(f"forwarded ad hoc request {event.id!r} ({event.kind} at end {event.end})")
+        return event.id
+
+    def on_ad_hoc(self, message: PayloadEventRequest) -> None:
+        try:
+            self.forward(message)
+        except RequestRefusedError as error:
+            self.get_logger().error(f"refused: {error}")
+
+    def on_request_service(
+        self, request: RequestPayloadEvent.Request, response: RequestPayloadEvent.Response
+    ) -> RequestPayloadEvent.Response:
+        response.id = request.request.id
+        try:
+            response.id = self.forward(request.request)
+        except RequestRefusedError as error:
+            self.get_logger().error(f"refused: {error}")
+            response.accepted, response.reason = False, str(error)
+        else:
+            response.accepted, response.reason = True, ""
+        return response
 
     def on_report(self, report: PayloadEventReport) -> None:
         self.get_logger().info(

@@ -6,31 +6,44 @@ Modes (combinable, from the scenario's ``controller`` section): ``constant`` (op
 scenario's ``on_event`` names. Commands never exceed the limits. In lockstep, a state that says more events
 were applied than the node has seen reports of is held until those reports arrive, so the mode switch
 happens at the same step in every run.
+
+Its modes, targets and gains are runtime parameters (``set_parameters``; :mod:`controller_tuning`): each
+change is validated, a refused one keeps the old value and says why, and every change is logged (``/rosout``)
+and shows in the next command's ``mode`` field when the modes change. The action ``~/spin_to``
+(``tether_msgs/action/SpinTo``) spins the tether to a target spin rate or tip speed with the spin_rate loop
+(within tau_max and P_max), with feedback per state; a cancel returns to the modes and targets before it.
 """
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from operator import itemgetter
 
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.task import Future
+from tether_msgs.action import SpinTo
 from tether_msgs.msg import PayloadEventReport, TetherCommand, TetherState
 
 from tether_ros import cdr, convert, topics
 from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.core.build import build_run
-from tether_ros.core.control import Controller
+from tether_ros.core.control import Command, ControlInputs, Controller
 from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.model import Configuration, EndBody
 from tether_ros.core.rigid import STATE_FIELDS, RigidPlant
 from tether_ros.core.state import MotionState
 from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
+from tether_ros.nodes.controller_tuning import SETTERS, TuningRefusedError, apply, initial_values, tuned
 from tether_ros.runner.protocol import DEFAULT_WAIT_TIMEOUT_S, EXIT_TIMED_OUT
 
 NODE_NAME = "controller_node"
@@ -43,7 +56,13 @@ PARAMETERS = (
     ("command_subscribers", "publish the first command once /tether/command has this many subscribers"),
     ("hold_timeout", f"wall s a state may wait for its command's conditions before the node gives up "
                      f"(0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
+    *((name, f"runtime: {description}") for name, (description, _) in SETTERS.items()),
 )
+SPIN_TO_ACTION = "~/spin_to"
+SPIN_TO_TARGETS = {SpinTo.Goal.TARGET_SPIN_RATE: "target_spin_rate", SpinTo.Goal.TARGET_TIP_SPEED: "target_tip_speed"}
+"""The runtime parameter each SpinTo target kind sets."""
+DEFAULT_TOLERANCE = 0.01
+"""A SpinTo goal with tolerance 0 is reached within this fraction of its target."""
 
 _COORDINATES = STATE_FIELDS
 _STATE_CODEC = cdr.codec(topics.STATE.type_name)
@@ -51,7 +70,9 @@ _COMMAND_CODEC = cdr.codec(topics.COMMAND.type_name)
 _READ_STATE = itemgetter(
     *(
         _STATE_CODEC.index(name)
-        for name in ("header.stamp.sec", "header.stamp.nanosec", "step", "event_count", "end1_mass", "end2_mass")
+        for name in (
+            "header.stamp.sec", "header.stamp.nanosec", "step", "event_count", "end1_mass", "end2_mass", "motor_work"
+        )
         + _COORDINATES
     )
 )
@@ -66,15 +87,18 @@ class StateSample:
     event_count: int
     end1_mass: float
     end2_mass: float
+    motor_work: float
     state: MotionState
 
 
 def read_state(data: bytes) -> StateSample:
     """The controller's view of a serialised TetherState (decoded with :mod:`tether_ros.cdr`, no rclpy object)."""
-    sec, nanosec, step, event_count, end1_mass, end2_mass, *coordinates = _READ_STATE(_STATE_CODEC.decode(data))
+    sec, nanosec, step, event_count, end1_mass, end2_mass, motor_work, *coordinates = _READ_STATE(
+        _STATE_CODEC.decode(data)
+    )
     time_ns = sec * 1_000_000_000 + nanosec
     state = MotionState(time=sec + nanosec * 1e-9, **dict(zip(_COORDINATES, coordinates, strict=True)))
-    return StateSample(time_ns, step, event_count, end1_mass, end2_mass, state)
+    return StateSample(time_ns, step, event_count, end1_mass, end2_mass, motor_work, state)
 
 
 def with_end_masses(configuration: Configuration, end1_mass: float, end2_mass: float) -> Configuration:
@@ -86,6 +110,36 @@ def with_end_masses(configuration: Configuration, end1_mass: float, end2_mass: f
         EndBody(0.0, end1_mass, configuration.end1.radius),
         EndBody(0.0, end2_mass, configuration.end2.radius),
     )
+
+
+@dataclass
+class SpinGoal:
+    """An accepted SpinTo goal while it runs: what it asked, what it replaced, how it goes."""
+
+    handle: ServerGoalHandle
+    value_name: str
+    target: float
+    tolerance: float
+    previous: list[Parameter]
+    done: Future = field(default_factory=Future)
+    start_work: float | None = None
+    last: tuple[float, float] | None = None
+    """(simulation s, value) of the last state, for the time-left estimate."""
+
+    def value(self, inputs: ControlInputs) -> float:
+        """The goal's quantity in a state: the spin rate, or the tip speed the spin_rate loop targets."""
+        if self.value_name == "target_spin_rate":
+            return inputs.spin_rate
+        return inputs.spin_rate * inputs.tip_radius
+
+    def time_left(self, time_s: float, value: float) -> float:
+        """s to the target at the rate of change since the last state (inf when not converging)."""
+        last, self.last = self.last, (time_s, value)
+        if last is None or time_s <= last[0]:
+            return math.inf
+        rate = (value - last[1]) / (time_s - last[0])
+        error = self.target - value
+        return error / rate if rate * error > 0.0 else math.inf
 
 
 class ControllerNode(Node):
@@ -106,6 +160,26 @@ class ControllerNode(Node):
         self.step_count = setup.step_count
         self.configuration = setup.configuration
         self.controller = Controller(setup.controller)
+        initial = initial_values(setup.controller)
+        declared = {
+            name: declare(self, name, value, SETTERS[name][0], read_only=False) for name, value in initial.items()
+        }
+        # A parameter file may set them at start-up too: taken with the same checks as a later change.
+        changed = [(name, value) for name, value in declared.items() if str(value) != str(initial[name])]
+        try:
+            apply(self.controller, tuned(self.controller, changed))
+        except TuningRefusedError as error:
+            raise NodeConfigurationError(f"parameter {error}") from None
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.spin_goal: SpinGoal | None = None
+        self.spin_to = ActionServer(
+            self,
+            SpinTo,
+            SPIN_TO_ACTION,
+            execute_callback=self.execute_spin_to,
+            goal_callback=self.on_spin_goal,
+            cancel_callback=lambda goal_handle: CancelResponse.ACCEPT,
+        )
         self.reports_seen = 0
         self.exit_code: int | None = None
         self.held: StateSample | None = None
@@ -137,7 +211,90 @@ class ControllerNode(Node):
             return f"subscribers on {topics.COMMAND.name} {subscribers}/{self.command_subscribers}"
         return ""
 
+    # ---------------------------------------------------------------- runtime parameters
+    def on_set_parameters(self, parameters: list[Parameter]) -> SetParametersResult:
+        changes = [(parameter.name, parameter.value) for parameter in parameters if parameter.name in SETTERS]
+        if not changes:
+            return SetParametersResult(successful=True)
+        described = ", ".join(f"{name} = {value!r}" for name, value in changes)
+        try:
+            tuning = tuned(self.controller, changes)
+        except TuningRefusedError as error:
+            self.get_logger().warning(f"refused {described}: {error}; the old values stay")
+            return SetParametersResult(successful=False, reason=str(error))
+        apply(self.controller, tuning)
+        self.get_logger().info(f"set {described}: modes now {'+'.join(self.controller.modes)}")
+        return SetParametersResult(successful=True)
+
+    # ---------------------------------------------------------------- SpinTo action
+    def on_spin_goal(self, goal: SpinTo.Goal) -> GoalResponse:
+        problem = ""
+        if goal.target_kind not in SPIN_TO_TARGETS:
+            problem = f"target_kind {goal.target_kind} is none of {sorted(SPIN_TO_TARGETS)}"
+        elif not (math.isfinite(goal.target) and math.isfinite(goal.tolerance) and goal.tolerance >= 0.0):
+            problem = f"target {goal.target} and tolerance {goal.tolerance} must be finite, the tolerance >= 0"
+        elif self.spin_goal is not None:
+            problem = "another SpinTo goal is running (cancel it first)"
+        if problem:
+            self.get_logger().warning(f"SpinTo goal rejected: {problem}")
+            return GoalResponse.REJECT
+        return GoalResponse.ACCEPT
+
+    async def execute_spin_to(self, handle: ServerGoalHandle) -> SpinTo.Result:
+        goal: SpinTo.Goal = handle.request
+        value_name = SPIN_TO_TARGETS[goal.target_kind]
+        previous = self.get_parameters(["modes", *SPIN_TO_TARGETS.values()])
+        modes = ["spin_rate", *(mode for mode in self.controller.modes if mode == "axial_reset")]
+        outcome = self.set_parameters_atomically(
+            [Parameter(value_name, value=float(goal.target)), Parameter("modes", value=modes)]
+        )
+        if not outcome.successful:
+            handle.abort()
+            return SpinTo.Result()
+        tolerance = goal.tolerance or DEFAULT_TOLERANCE * abs(goal.target)
+        self.spin_goal = SpinGoal(handle, value_name, goal.target, tolerance, previous)
+        self.get_logger().info(f"SpinTo: {value_name} {goal.target:g} within {tolerance:g}")
+        result: SpinTo.Result = await self.spin_goal.done
+        return result
+
+    def finish_spin_goal(self, result: SpinTo.Result, how: str) -> None:
+        goal = self.spin_goal
+        assert goal is not None
+        self.spin_goal = None
+        getattr(goal.handle, how)()
+        goal.done.set_result(result)
+
+    def check_spin_cancel(self) -> None:
+        """A cancelled SpinTo goal puts back the modes and targets it replaced."""
+        goal = self.spin_goal
+        if goal is not None and goal.handle.is_cancel_requested:
+            self.set_parameters_atomically(goal.previous)
+            self.get_logger().info(f"SpinTo cancelled: modes back to {'+'.join(self.controller.modes)}")
+            self.finish_spin_goal(SpinTo.Result(), "canceled")
+
+    def spin_goal_progress(self, message: StateSample, inputs: ControlInputs, command: Command) -> None:
+        goal = self.spin_goal
+        if goal is None:
+            return
+        if goal.start_work is None:
+            goal.start_work = message.motor_work
+        value = goal.value(inputs)
+        feedback = SpinTo.Feedback(
+            spin_rate=inputs.spin_rate,
+            value=value,
+            motor_torque=command.motor_torque,
+            time_left=goal.time_left(message.state.time, value),
+        )
+        goal.handle.publish_feedback(feedback)
+        if abs(goal.target - value) <= goal.tolerance:
+            result = SpinTo.Result(value=value, work_done=message.motor_work - goal.start_work)
+            result.time_reached.sec, result.time_reached.nanosec = divmod(message.time_ns, 1_000_000_000)
+            self.get_logger().info(f"SpinTo reached {value:g} at t = {message.state.time:.3f} s")
+            self.finish_spin_goal(result, "succeed")
+
+    # ---------------------------------------------------------------- commands
     def retry_held(self) -> None:
+        self.check_spin_cancel()
         message = self.held
         if message is None or self.exit_code is not None:
             return
@@ -158,6 +315,7 @@ class ControllerNode(Node):
         command = self.controller.command(inputs, self.control_step)
         fields = convert.command_fields(command, message.step + 1, message.time_ns)
         self.publisher.publish(_COMMAND_CODEC.encode(fields))
+        self.spin_goal_progress(message, inputs, command)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -1,0 +1,185 @@
+"""The services, the action and the runtime parameters a GNC engineer uses on a running simulation."""
+
+from __future__ import annotations
+
+import math
+import signal
+import subprocess
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+import rclpy
+from rclpy.action import ActionClient
+from rclpy.node import Node
+from rclpy.parameter import Parameter, parameter_value_to_python
+from rclpy.parameter_client import AsyncParameterClient
+from rclpy.task import Future
+from tether_msgs.action import SpinTo
+from tether_msgs.msg import PayloadEventRequest
+from tether_msgs.srv import RequestPayloadEvent
+
+from tether_ros import convert, topics
+from tether_ros.bags.analysis import read_topic
+from tether_ros.bags.rclpy_qos import to_rclpy
+from tether_ros.core.scenario import Event
+from tether_ros.runner.processes import executable
+
+from tests.ros.sim_runs import SCENARIOS, scenario_variant, start_tether, wait_for_states
+
+WAIT_S = 30.0
+TAU_MAX = 25.0e6
+
+
+@pytest.fixture
+def node(ros_environment: dict[str, str]) -> Iterator[Node]:
+    """An rclpy node of the test, in the test's ROS domain."""
+    del ros_environment
+    rclpy.init()
+    try:
+        yield rclpy.create_node("gnc_engineer")
+    finally:
+        rclpy.shutdown()
+
+
+def _done(node: Node, future: Future, timeout_s: float = WAIT_S) -> Any:
+    rclpy.spin_until_future_complete(node, future, timeout_sec=timeout_s)
+    assert future.done(), "no answer in time"
+    return future.result()
+
+
+def _event_request(event_id: str, kind: int = PayloadEventRequest.KIND_LOSS) -> PayloadEventRequest:
+    request = convert.fill_rclpy(
+        PayloadEventRequest(), convert.event_request_fields(Event(id=event_id, kind="loss", end=2, fraction=0.5), 0)
+    )
+    request.kind = kind
+    return request
+
+
+def test_the_event_service_accepts_a_valid_request_and_refuses_an_invalid_one_with_its_reason(
+    node: Node, ros_environment: dict[str, str]
+) -> None:
+    command = [
+        str(executable("capture_event_node")),
+        "--ros-args",
+        "-p",
+        f"scenario:={SCENARIOS / 's3_motorised_circular.yaml'}",
+    ]
+    capture = subprocess.Popen(
+        command, env=ros_environment, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+    forwarded: list[str] = []
+
+    def on_request(message: PayloadEventRequest) -> None:
+        forwarded.append(message.id)
+
+    node.create_subscription(
+        PayloadEventRequest, topics.EVENT_REQUESTS.name, on_request, to_rclpy(topics.EVENT_REQUESTS.qos)
+    )
+    try:
+        client = node.create_client(RequestPayloadEvent, "/capture_event_node/request_event")
+        assert client.wait_for_service(timeout_sec=WAIT_S), "no service /capture_event_node/request_event"
+        valid = _done(node, client.call_async(RequestPayloadEvent.Request(request=_event_request("half_loss"))))
+        assert (valid.accepted, valid.reason, valid.id) == (True, "", "half_loss")
+        invalid = _done(node, client.call_async(RequestPayloadEvent.Request(request=_event_request("bad", kind=7))))
+        assert not invalid.accepted
+        assert invalid.id == "bad"
+        assert "kind: unknown value 7" in invalid.reason
+        again = _done(node, client.call_async(RequestPayloadEvent.Request(request=_event_request("half_loss"))))
+        assert not again.accepted
+        assert "already requested" in again.reason
+        deadline = time.monotonic() + WAIT_S
+        while not forwarded and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.1)
+        rclpy.spin_once(node, timeout_sec=0.5)
+        assert forwarded == ["half_loss"]
+    finally:
+        capture.send_signal(signal.SIGINT)
+        log = capture.communicate(timeout=WAIT_S)[0]
+    assert "refused" in log
+
+
+def _paced_spin_scenario(directory: Path) -> Path:
+    def edit(document: dict[str, Any]) -> None:
+        document["duration"] = 5000.0
+        document["time"] = {"mode": "paced", "rate": 250.0}
+        document["actuators"]["tau_max"] = TAU_MAX
+        document["controller"]["motor_torque"] = 0.0
+
+    return scenario_variant(directory, "s3_motorised_circular", "spin.yaml", edit)
+
+
+def _set(node: Node, client: AsyncParameterClient, **values: Any) -> list[Any]:
+    return list(
+        _done(node, client.set_parameters([Parameter(name, value=value) for name, value in values.items()])).results
+    )
+
+
+def _get(node: Node, client: AsyncParameterClient, name: str) -> Any:
+    (value,) = _done(node, client.get_parameters([name])).values
+    return parameter_value_to_python(value)
+
+
+def test_the_spin_to_action_reaches_its_target_within_the_limits_reports_feedback_and_can_be_cancelled(
+    tmp_path: Path, node: Node, ros_environment: dict[str, str]
+) -> None:
+    runner = start_tether("sim", str(_paced_spin_scenario(tmp_path)), "-o", str(tmp_path / "bag"),
+                          environment=ros_environment)  # fmt: skip
+    try:
+        wait_for_states(tmp_path / "bag", 5, runner)  # the first commands are the constant mode's
+        parameters = AsyncParameterClient(node, "controller_node")
+        assert parameters.wait_for_services(timeout_sec=WAIT_S)
+        (refused,) = _set(node, parameters, bandwidth=-1.0)
+        assert not refused.successful
+        assert "bandwidth" in refused.reason
+        assert _get(node, parameters, "bandwidth") == 0.01
+        (refused,) = _set(node, parameters, modes=["warp"])
+        assert not refused.successful
+        assert "warp" in refused.reason
+        assert _get(node, parameters, "modes") == ["constant"]
+        (accepted,) = _set(node, parameters, bandwidth=0.05)
+        assert accepted.successful
+        assert _get(node, parameters, "bandwidth") == 0.05
+
+        spin_to = ActionClient(node, SpinTo, "/controller_node/spin_to")
+        assert spin_to.wait_for_server(timeout_sec=WAIT_S)
+        feedback: list[SpinTo.Feedback] = []
+        goal = SpinTo.Goal(target_kind=SpinTo.Goal.TARGET_SPIN_RATE, target=0.0013, tolerance=2e-5)
+        handle = _done(node, spin_to.send_goal_async(goal, lambda message: feedback.append(message.feedback)))
+        assert handle.accepted
+        result = _done(node, handle.get_result_async()).result
+        assert abs(result.value - 0.0013) <= 2e-5
+        assert result.time_reached.sec > 0
+        assert result.work_done > 0.0
+        assert len(feedback) > 3
+        assert max(abs(message.motor_torque) for message in feedback) <= TAU_MAX
+        assert any(math.isfinite(message.time_left) for message in feedback)
+
+        (accepted,) = _set(node, parameters, modes=["constant"])
+        assert accepted.successful
+        feedback.clear()
+        far = SpinTo.Goal(target_kind=SpinTo.Goal.TARGET_TIP_SPEED, target=500.0, tolerance=0.0)
+        handle = _done(node, spin_to.send_goal_async(far, lambda message: feedback.append(message.feedback)))
+        assert handle.accepted
+        deadline = time.monotonic() + WAIT_S
+        while len(feedback) < 3:
+            assert time.monotonic() < deadline, "no feedback"
+            rclpy.spin_once(node, timeout_sec=0.1)
+        assert feedback[-1].value == pytest.approx(feedback[-1].spin_rate * 50000.0, rel=0.01)
+        _done(node, handle.cancel_goal_async())
+        cancelled = _done(node, handle.get_result_async())
+        assert cancelled.status == 5  # action_msgs/GoalStatus.STATUS_CANCELED
+        assert _get(node, parameters, "modes") == ["constant"]
+        assert math.isnan(_get(node, parameters, "target_tip_speed"))
+        assert _get(node, parameters, "target_spin_rate") == 0.0013
+        time.sleep(1.0)  # a few more paced steps, whose commands are the constant mode's again
+    finally:
+        runner.send_signal(signal.SIGINT)
+        stderr = runner.communicate(timeout=WAIT_S)[1]
+    assert runner.returncode == 130, stderr
+    modes = list(read_topic(tmp_path / "bag", topics.COMMAND.name).column("mode"))
+    assert modes[0] == "constant"
+    assert "spin_rate" in modes
+    assert modes[-1] == "constant"
