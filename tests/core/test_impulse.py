@@ -34,7 +34,7 @@ from tether_ros.core.plant import Outcome
 from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.run import Run, RunStatus
 from tether_ros.core.scenario import parse_scenario
-from tether_ros.core.schedule import EventGroup, payload_velocity_spec
+from tether_ros.core.schedule import EventGroup
 from tether_ros.core.state import Controls, MotionState, StateLayout
 from tether_ros.core.tether import UniformTether
 from tether_ros.core.velocities import IdealCapture, RelativeVelocity, payload_velocity
@@ -266,11 +266,10 @@ def test_issue_17_asymmetric_capture_at_psi_off_zero_is_solved_to_rounding(monke
     assert state.time == pytest.approx(1354.0, abs=1e-9)
     assert abs(math.remainder(state.psi, 2.0 * math.pi)) > 0.1  # the case needs psi well off 0
     payloads = []
-    for event in group.events:
-        assert event.velocity is not None
-        assert event.mass is not None
-        spec = payload_velocity_spec(event.velocity)
-        payloads.append(Payload(event.end, event.mass, payload_velocity(spec, config, state, event.end)))
+    for capture in group.captures:
+        payloads.append(
+            Payload(capture.end, capture.mass, payload_velocity(capture.velocity, config, state, capture.end))
+        )
     exact = exact_capture(config, state, payloads)
     assert abs(outcome.state.r_dot - float(exact.rates_after[0])) <= 1e-9  # m/s; it was 1.6e-6
     assert relative_residual(exact, outcome) <= RESIDUAL_TOLERANCE

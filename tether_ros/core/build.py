@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TypeVar
 
@@ -11,7 +11,8 @@ import numpy as np
 
 from tether_ros.core import scenario as schema
 from tether_ros.core.control import AxialResetGains, ControlError, ControllerConfig, SpinRateGains
-from tether_ros.core.errors import ParameterError
+from tether_ros.core.errors import EventRefusedError, ParameterError
+from tether_ros.core.events import Capture, EventKind, Release
 from tether_ros.core.initial import state_from_com_orbit, state_from_coordinates
 from tether_ros.core.integrator import IntegratorSettings
 from tether_ros.core.kinematics import com_position_and_velocity
@@ -26,8 +27,27 @@ from tether_ros.core.model import (
     TetherModel,
 )
 from tether_ros.core.orbits import EARTH_RADIUS_M, elements_from_state
+from tether_ros.core.schedule import EventGroup
 from tether_ros.core.state import MotionState
 from tether_ros.core.tether import TaperedTether, Tether, UniformTether
+from tether_ros.core.triggers import AlignmentTrigger, PerigeeTrigger, TimeTrigger, Trigger
+from tether_ros.core.velocities import ArrivalOrbit, IdealCapture, InertialVelocity, PayloadVelocity, RelativeVelocity
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """How long a run is, in what steps, and how often it publishes what is not published every step."""
+
+    duration: float
+    """s."""
+    control_step: float
+    """s, the zero-order hold of the controls."""
+    orbit_every: int = 10
+    """Control steps between the osculating elements of the centre of mass and the facility."""
+    markers_every: int = 10
+    """Control steps between marker arrays."""
+    released_every: int = 10
+    """Control steps between the tracks of the released bodies."""
 
 
 @dataclass(frozen=True)
@@ -35,15 +55,79 @@ class RunSetup:
     """Everything a run needs from its scenario, as core objects."""
 
     scenario: schema.Scenario
+    """The source, for the edge (a bag's metadata, the nodes' parameters); the core reads the fields below."""
     configuration: Configuration
     initial_state: MotionState
     integrator: IntegratorSettings
     controller: ControllerConfig
+    settings: RunSettings
+    events: tuple[EventGroup, ...]
+    """The scenario's event groups, in the order their first events appear."""
 
     @property
     def step_count(self) -> int:
         """Control steps in the run (the last one may be shorter when duration is not a multiple)."""
-        return math.ceil(self.scenario.duration / self.scenario.control_step - 1e-9)
+        return math.ceil(self.settings.duration / self.settings.control_step - 1e-9)
+
+
+def build_settings(scenario: schema.Scenario) -> RunSettings:
+    publish = scenario.publish
+    return RunSettings(
+        scenario.duration, scenario.control_step, publish.orbit_every, publish.markers_every, publish.released_every
+    )
+
+
+def trigger_of(event: schema.Event) -> Trigger:
+    if event.trigger == "time":
+        return TimeTrigger(event.time)
+    if event.trigger == "perigee":
+        return PerigeeTrigger(after=event.time)
+    return AlignmentTrigger(end1_up=event.trigger == "end1_up", after=event.time)
+
+
+def payload_velocity_spec(velocity: schema.Velocity) -> PayloadVelocity:
+    if velocity.mode == "inertial":
+        assert velocity.vector is not None  # the schema requires it
+        return InertialVelocity((velocity.vector[0], velocity.vector[1]))
+    if velocity.mode == "relative":
+        assert velocity.vector is not None
+        return RelativeVelocity((velocity.vector[0], velocity.vector[1]))
+    if velocity.mode == "ideal":
+        return IdealCapture(dv=velocity.dv, alpha=velocity.alpha)
+    assert velocity.apogee is not None
+    return ArrivalOrbit(velocity.apogee)
+
+
+def core_event(event: schema.Event) -> Capture | Release:
+    """The capture, loss or release a scenario event asks for."""
+    if event.kind == "capture":
+        assert event.mass is not None  # the schema requires mass and velocity of a capture
+        assert event.velocity is not None
+        return Capture(event.end, event.mass, payload_velocity_spec(event.velocity), event.add_mass)
+    return Release(
+        event.end,
+        mass=event.mass,
+        fraction=event.fraction,
+        separation_velocity=(event.separation_velocity[0], event.separation_velocity[1]),
+        kind=EventKind.LOSS if event.kind == "loss" else EventKind.RELEASE,
+    )
+
+
+def event_groups(events: Sequence[schema.Event]) -> list[EventGroup]:
+    """Groups in the order their first event appears, each with its first event's trigger.
+
+    Linear in the events (a scenario may carry thousands): each group is built once, after all have joined.
+    """
+    grouped: dict[str, list[schema.Event]] = {}
+    for event in events:
+        grouped.setdefault(event.group or event.id, []).append(event)
+    groups = []
+    for key, members in grouped.items():
+        cores = [core_event(member) for member in members]
+        captures = tuple(core for core in cores if isinstance(core, Capture))
+        releases = tuple(core for core in cores if isinstance(core, Release))
+        groups.append(EventGroup(key, trigger_of(members[0]), captures, releases))
+    return groups
 
 
 def build_tether(section: schema.Tether) -> Tether:
@@ -124,7 +208,7 @@ def build_controller(scenario: schema.Scenario) -> ControllerConfig:
     )
 
 
-BUILD_ERRORS = (ParameterError, ControlError, np.linalg.LinAlgError, ArithmeticError)
+BUILD_ERRORS = (ParameterError, ControlError, EventRefusedError, np.linalg.LinAlgError, ArithmeticError)
 """What building the core objects can raise on a scenario the schema let through (ArithmeticError: overflow,
 division by zero); each is reported as a :class:`~tether_ros.core.scenario.ScenarioError`."""
 
@@ -150,6 +234,8 @@ def build_run(scenario: schema.Scenario, source: str = "<scenario>") -> RunSetup
             lambda: IntegratorSettings(method=integrator.method, rtol=integrator.rtol, atol=integrator.atol),
         ),
         controller=_built(source, "controller", lambda: build_controller(scenario)),
+        settings=build_settings(scenario),
+        events=tuple(_built(source, "events", lambda: event_groups(scenario.events))),
     )
     _built(source, "initial_state", lambda: check_model_bounds(setup))
     return setup

@@ -13,7 +13,7 @@ from dataclasses import InitVar, dataclass, field
 from enum import StrEnum
 from typing import Any
 
-from tether_ros.core.build import RunSetup
+from tether_ros.core.build import RunSetup, event_groups
 from tether_ros.core.control import ControlInputs
 from tether_ros.core.errors import CoreError, EventRefusedError
 from tether_ros.core.events import EventReport
@@ -23,7 +23,7 @@ from tether_ros.core.plant import Plant
 from tether_ros.core.released import ReleasedBody
 from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.scenario import Event
-from tether_ros.core.schedule import EventGroup, apply_group, group_events
+from tether_ros.core.schedule import EventGroup, apply_group, joined
 from tether_ros.core.state import Controls
 
 
@@ -100,29 +100,32 @@ class Run:
     def __post_init__(self, model: tuple[Plant[Any], Any] | None) -> None:
         self.plant, self.state = model or (RigidPlant(self.setup.configuration), self.setup.initial_state)
         end_s = self.step_end_ns(self.step_count) / 1e9
-        self._stepper = Stepper(self.setup.integrator, self.setup.scenario.control_step, end_s, self.cruise)
+        self._stepper = Stepper(self.setup.integrator, self.setup.settings.control_step, end_s, self.cruise)
         self.pending = []
         if self.schedule_scenario_events:
-            self.request(self.setup.scenario.events)
+            self.schedule(self.setup.events)
 
     def request(self, events: Sequence[Event]) -> None:
-        """Schedule events; one that names the group of a pending group joins it.
+        """Schedule requested events (the dynamics node's requests), turned into core groups at the edge."""
+        self.schedule(event_groups(events))
 
-        Linear in the events: each group is looked up by its id and rebuilt once, after all have joined
-        (a scenario may carry thousands of events).
+    def schedule(self, groups: Sequence[EventGroup]) -> None:
+        """Schedule event groups; one with the id of a pending group joins it (keeping its trigger).
+
+        Linear in the groups: each pending group is looked up by its id and rebuilt once, after all have
+        joined (a scenario may carry thousands of events).
         """
         position = {group.id: index for index, group in enumerate(self.pending)}
-        members: dict[int, list[Event]] = {}
-        for event in events:
-            key = event.group or event.id
-            index = position.get(key)
+        members: dict[int, list[EventGroup]] = {}
+        for group in groups:
+            index = position.get(group.id)
             if index is None:
-                position[key] = len(self.pending)
-                self.pending.append(group_events([event])[0])
+                position[group.id] = len(self.pending)
+                self.pending.append(group)
             else:
-                members.setdefault(index, list(self.pending[index].events)).append(event)
-        for index, group_members in members.items():
-            (self.pending[index],) = group_events(group_members)
+                members.setdefault(index, []).append(group)
+        for index, joining in members.items():
+            self.pending[index] = joined(self.pending[index], joining)
 
     @property
     def step_count(self) -> int:
@@ -130,11 +133,11 @@ class Run:
 
     @property
     def control_step_ns(self) -> int:
-        return round(self.setup.scenario.control_step * 1e9)
+        return round(self.setup.settings.control_step * 1e9)
 
     def step_end_ns(self, step: int) -> int:
         """ns, the end of control step ``step`` (exact multiples of the control step, capped at the duration)."""
-        return min(step * self.control_step_ns, round(self.setup.scenario.duration * 1e9))
+        return min(step * self.control_step_ns, round(self.setup.settings.duration * 1e9))
 
     @property
     def time_ns(self) -> int:

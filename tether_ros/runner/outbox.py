@@ -24,7 +24,7 @@ def event_requests(scenario: Scenario) -> list[Message]:
 def boundary_messages(run: Run, report: StepReport | None = None) -> list[Message]:
     """Messages for the boundary the run is at: the initial state (``report`` None) or the end of a step."""
     time_ns = run.time_ns
-    publish = run.setup.scenario.publish
+    publish = run.setup.settings
     outputs = report.outputs if report is not None else run.outputs()
     messages: list[Message] = [(topics.CLOCK, convert.clock_fields(time_ns))]
     if report is not None:

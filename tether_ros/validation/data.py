@@ -24,7 +24,7 @@ from tether_ros.core.kinematics import com_offset
 from tether_ros.core.model import Configuration
 from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.scenario import Scenario
-from tether_ros.core.schedule import apply_group, group_events
+from tether_ros.core.schedule import apply_group
 from tether_ros.core.state import MotionState
 from tether_ros.core.triggers import TimeTrigger
 from tether_ros.validation.runs import RunRecord
@@ -117,7 +117,7 @@ def initial_events(scenario: Scenario) -> InitialEvents:
     config, state = setup.configuration, setup.initial_state
     energy_before, momentum_before = total_energy(config, state), angular_momentum(config, state)
     reports: list[EventReport] = []
-    for group in group_events(scenario.events):
+    for group in setup.events:
         trigger = group.trigger
         if not (isinstance(trigger, TimeTrigger) and trigger.time <= state.time):
             raise UnsupportedEventError(
