@@ -211,7 +211,7 @@ def test_twenty_thousand_events_are_scheduled_in_linear_time() -> None:
     run.request(events)
     elapsed = time.monotonic() - started
     assert len(run.pending) == 20_001
-    assert len(run.pending[-1].events) == 20_000
+    assert len(run.pending[-1].releases) == 20_000
     assert elapsed < 1.5, f"{elapsed:.2f} s for 40,000 events"
 
 
