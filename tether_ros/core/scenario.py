@@ -427,6 +427,8 @@ class Publish(_Section):
     markers_every: Annotated[int, Field(ge=1)] = 10
     """Publish the MarkerArray every this many control steps."""
     released_every: Annotated[int, Field(ge=1)] = 10
+    clock_every: Annotated[int, Field(ge=1)] = 1
+    """Publish /clock every this many control steps (gazebo_ros's clock publish_rate): every step by default."""
 
 
 class Scenario(_Section):
