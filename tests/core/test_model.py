@@ -8,6 +8,8 @@ from typing import Any
 
 import pytest
 
+from tether_ros.core import scenario as schema
+from tether_ros.core.constants import MU_EARTH_M3PS2, MU_EARTH_PAPERS_M3PS2
 from tether_ros.core.errors import ModelParameterError
 from tether_ros.core.model import (
     ActuatorLimits,
@@ -26,7 +28,7 @@ TETHER = UniformTether(half_length=50_000.0, material_density=970.0, cross_secti
 
 def cartmell_model(**changes: Any) -> TetherModel:
     model = TetherModel(
-        earth=Earth(),
+        earth=Earth(MU_EARTH_M3PS2),
         facility=Facility(mass=5000.0, radius=0.5),
         tether=TETHER,
         limits=ActuatorLimits(tau_max=25e6, z_max=40_000.0),
@@ -34,8 +36,10 @@ def cartmell_model(**changes: Any) -> TetherModel:
     return replace(model, **changes)
 
 
-def test_earth_defaults_to_the_library_mu() -> None:
-    assert Earth().mu == pytest.approx(3.986004418e14, rel=1e-15)
+def test_the_only_default_mu_is_the_scenarios_the_papers_value() -> None:
+    assert schema.Earth().mu == MU_EARTH_PAPERS_M3PS2
+    with pytest.raises(TypeError):
+        Earth()  # type: ignore[call-arg]
 
 
 @pytest.mark.parametrize(

@@ -13,7 +13,7 @@ from enum import StrEnum
 import numpy as np
 
 from tether_ros.core.checks import require_non_negative, require_positive
-from tether_ros.core.constants import DEFAULT_GRAVITY_ELEMENTS, MU_EARTH_M3PS2
+from tether_ros.core.constants import DEFAULT_GRAVITY_ELEMENTS
 from tether_ros.core.errors import ModelParameterError
 from tether_ros.core.tether import (
     FloatArray,
@@ -40,8 +40,8 @@ class MotorReaction(StrEnum):
 class Earth:
     """Point-mass Earth."""
 
-    mu: float = MU_EARTH_M3PS2
-    """m^3/s^2, gravitational parameter."""
+    mu: float
+    """m^3/s^2, gravitational parameter; no default here: the scenario's (the papers' value) is the only one."""
 
     def __post_init__(self) -> None:
         require_positive("earth.mu", self.mu)
