@@ -161,7 +161,7 @@ class EventOutcome:
     released: tuple[ReleasedBody, ...] = ()
 
 
-SPIN_ROW = np.array([0.0, 1.0, 1.0, 0.0, 0.0])
+SPIN_ROW = np.array([1.0 if name in ("theta", "psi") else 0.0 for name in COORDINATES])
 """``phi' = SPIN_ROW . qdot``: the rate the end bodies' spin inertia turns at."""
 Z_INDEX = COORDINATES.index("z")
 """Index of z in :data:`~tether_ros.core.state.COORDINATES`."""

@@ -16,7 +16,7 @@ import numpy as np
 
 from tether_ros.core.dynamics import Vector5, accelerations
 from tether_ros.core.model import Configuration
-from tether_ros.core.state import Controls, MotionState
+from tether_ros.core.state import COORDINATES, Controls, MotionState
 from tether_ros.core.tether import FloatArray, line_integral, line_moments
 
 
@@ -58,7 +58,8 @@ def root_load(
 
     if accel is None:
         accel = accelerations(config, controls, state)
-    along_accel = _axial_acceleration_of_facility(state, accel[0], accel[1]) - accel[3]
+    r_accel, theta_accel, z_accel = (accel[COORDINATES.index(name)] for name in ("r", "theta", "z"))
+    along_accel = _axial_acceleration_of_facility(state, r_accel, theta_accel) - z_accel
     inertial = outboard_mass * along_accel - outboard_first * state.spin_rate**2
 
     mu, r, cos_psi = config.model.earth.mu, state.r, math.cos(state.psi)
