@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,9 @@ from tether_ros.convert import EVENT_KINDS
 from tether_ros.core.events import BOTH_ENDS
 from tether_ros.core.orbits import EARTH_RADIUS_M, MOON_ORBIT_RADIUS_M
 
+DIAGNOSTICS = "/diagnostics"
+DIAGNOSTIC_LEVELS = {1: "WARN", 2: "ERROR", 3: "STALE"}
+"""diagnostic_msgs/DiagnosticStatus levels the summary lists (OK is not)."""
 END_NAMES = {1: "end 1", 2: "end 2", BOTH_ENDS: "both ends"}
 """PayloadEventReport.end in words: a group acting on both ends reports 3."""
 
@@ -34,6 +38,32 @@ def _truncated(reader: BagReader, checks: list[FileCheck]) -> list[str]:
         f"`tether bag repair {reader.path}` makes them a valid bag to summarise"
     )
     return lines
+
+
+@dataclass
+class _Seen:
+    count: int
+    first_s: float
+    last_s: float
+    message: str
+
+
+def _diagnostics(reader: BagReader) -> list[str]:
+    """The warnings and errors on /diagnostics: per check and level, how often, first and last time, last message."""
+    found: dict[tuple[str, str], _Seen] = {}
+    for _, message in reader.decoded_messages(DIAGNOSTICS):
+        time_s = message.header.stamp.sec + message.header.stamp.nanosec * 1e-9
+        for status in message.status:
+            level = status.level if isinstance(status.level, int) else int.from_bytes(status.level, "little")
+            if level in DIAGNOSTIC_LEVELS:
+                seen = found.setdefault((status.name, DIAGNOSTIC_LEVELS[level]), _Seen(0, time_s, time_s, ""))
+                seen.count, seen.last_s, seen.message = seen.count + 1, time_s, status.message
+    lines = [
+        f"    {level:<5} {name}: {seen.count} times, t = {seen.first_s:,.1f} to {seen.last_s:,.1f} s; "
+        f"last: {seen.message}"
+        for (name, level), seen in found.items()
+    ]
+    return ["  diagnostics: warnings and errors:", *lines] if lines else ["  diagnostics: no warnings or errors"]
 
 
 def summarise(bag: Path | str) -> str:
@@ -64,6 +94,8 @@ def summarise(bag: Path | str) -> str:
                 f"{row['spin_rate_before']:.7f} -> {row['spin_rate_after']:.7f} rad/s  "
                 f"dissipated {row['energy_dissipated']:.3e} J"
             )
+    if DIAGNOSTICS in topics:
+        lines.extend(_diagnostics(reader))
     if RELEASED in topics and topics[RELEASED].message_count:
         released = read_topic(reader, RELEASED)
         ids = released.column("id")

@@ -12,6 +12,8 @@ change is validated, a refused one keeps the old value and says why, and every c
 and shows in the next command's ``mode`` field when the modes change. The action ``~/spin_to``
 (``tether_msgs/action/SpinTo``) spins the tether to a target spin rate or tip speed with the spin_rate loop
 (within tau_max and P_max), with feedback per state; a cancel returns to the modes and targets before it.
+Every ``diagnostics.every`` commands it publishes the actuators' saturation (torque, power, force) on
+``/diagnostics``, and a state held too long (a stalled lockstep) when it is.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from operator import itemgetter
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
@@ -41,6 +44,7 @@ from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.model import Configuration, EndBody
 from tether_ros.core.rigid import STATE_FIELDS, RigidPlant
 from tether_ros.core.state import MotionState
+from tether_ros.nodes import health
 from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
 from tether_ros.nodes.controller_tuning import SETTERS, TuningRefusedError, apply, initial_values, tuned
@@ -54,10 +58,20 @@ KIND_NAMES = ("capture", "loss", "release")
 PARAMETERS = (
     ("scenario", "path of the scenario YAML (its controller section, actuators and bodies)"),
     ("command_subscribers", "publish the first command once /tether/command has this many subscribers"),
-    ("hold_timeout", f"wall s a state may wait for its command's conditions before the node gives up "
-                     f"(0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
+    (
+        "hold_timeout",
+        f"wall s a state may wait for its command's conditions before the node gives up "
+        f"(0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})",
+    ),
     *((name, f"runtime: {description}") for name, (description, _) in SETTERS.items()),
+    ("diagnostics.every", "commands between /diagnostics arrays"),
+    *(
+        (f"diagnostics.{name}.warn|error", f"thresholds: {health.THRESHOLDS[name].description}")
+        for name in ("torque", "power", "force", "stall")
+    ),
 )
+STALL_REPORT_PERIOD_S = 1.0
+"""Wall seconds between two stall reports while a state is held."""
 SPIN_TO_ACTION = "~/spin_to"
 SPIN_TO_TARGETS = {SpinTo.Goal.TARGET_SPIN_RATE: "target_spin_rate", SpinTo.Goal.TARGET_TIP_SPEED: "target_tip_speed"}
 """The runtime parameter each SpinTo target kind sets."""
@@ -71,7 +85,13 @@ _READ_STATE = itemgetter(
     *(
         _STATE_CODEC.index(name)
         for name in (
-            "header.stamp.sec", "header.stamp.nanosec", "step", "event_count", "end1_mass", "end2_mass", "motor_work"
+            "header.stamp.sec",
+            "header.stamp.nanosec",
+            "step",
+            "event_count",
+            "end1_mass",
+            "end2_mass",
+            "motor_work",
         )
         + _COORDINATES
     )
@@ -171,6 +191,9 @@ class ControllerNode(Node):
         except TuningRefusedError as error:
             raise NodeConfigurationError(f"parameter {error}") from None
         self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.diagnostics_every, self.thresholds = health.declare_thresholds(self, ("torque", "power", "force", "stall"))
+        self.diagnostics = self.create_publisher(DiagnosticArray, health.DIAGNOSTICS_TOPIC, health.DIAGNOSTICS_QOS)
+        self.last_stall_report = 0.0
         self.spin_goal: SpinGoal | None = None
         self.spin_to = ActionServer(
             self,
@@ -301,10 +324,19 @@ class ControllerNode(Node):
         missing = self.waiting_for(message)
         if missing:
             waited = time.monotonic() - self.held_since
+            if (
+                waited >= self.thresholds["stall"].warn
+                and time.monotonic() - self.last_stall_report >= STALL_REPORT_PERIOD_S
+            ):
+                self.last_stall_report = time.monotonic()
+                what = f"wall s holding the state of step {message.step}, waiting for {missing}:"
+                stall = health.ratio_status(NODE_NAME, "stall", self.thresholds["stall"], waited, what)
+                self.diagnostics.publish(health.array(message.time_ns, [stall]))
             if self.hold_timeout and waited >= self.hold_timeout:
                 stop_node(
-                    self, EXIT_TIMED_OUT, f"gave up after {waited:.1f} s holding the state of step {message.step}: "
-                    f"waiting for {missing}"
+                    self,
+                    EXIT_TIMED_OUT,
+                    f"gave up after {waited:.1f} s holding the state of step {message.step}: waiting for {missing}",
                 )
             return
         self.held = None
@@ -316,6 +348,22 @@ class ControllerNode(Node):
         fields = convert.command_fields(command, message.step + 1, message.time_ns)
         self.publisher.publish(_COMMAND_CODEC.encode(fields))
         self.spin_goal_progress(message, inputs, command)
+        if message.step % self.diagnostics_every == 0 and (statuses := self.saturation(inputs, command)):
+            self.diagnostics.publish(health.array(message.time_ns, statuses))
+
+    def saturation(self, inputs: ControlInputs, command: Command) -> list[DiagnosticStatus]:
+        """How much of each finite actuator limit the command uses."""
+        limits = self.controller.config.limits
+        uses = {
+            "torque": health.limit_use(command.motor_torque, limits.tau_max),
+            "power": health.limit_use(command.motor_torque * inputs.motor_rate, limits.power_max),
+            "force": health.limit_use(command.axial_force, limits.force_max),
+        }
+        return [
+            health.ratio_status(NODE_NAME, name, self.thresholds[name], use, f"{name} / its limit")
+            for name, use in uses.items()
+            if use is not None
+        ]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

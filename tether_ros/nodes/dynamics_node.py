@@ -12,6 +12,10 @@ with another run: a second publisher of a topic it publishes, or more than one o
 Exit statuses (``tether_ros.runner.protocol``): 0 the scenario ran to its end, 3 the facility reached an end
 stop, 4 a wait ran out, 5 another publisher in the domain, 6 an event was refused; the reason is printed on
 an ``OUTCOME`` line.
+
+Its health goes to ``/diagnostics`` every ``diagnostics.every`` steps (:mod:`tether_ros.nodes.health`): the
+end-stop margin, the root stress over the material's strength (a tapered tether's), the energy-balance
+residual; a stalled lockstep when it stalls, and an end stop that ends the run (ERROR) before it exits.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ import time
 from collections.abc import Callable, Sequence
 from operator import itemgetter
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 from rclpy.node import Node
@@ -44,6 +49,7 @@ from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.run import Run, RunStatus, StepReport, stop_description
 from tether_ros.core.scenario import ScenarioError
 from tether_ros.core.state import Controls
+from tether_ros.nodes import health
 from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
 from tether_ros.nodes.graph import foreign_publishers
@@ -82,6 +88,11 @@ PARAMETERS = (
     ("startup_timeout", f"wall s to wait for subscribers and requests (0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
     ("command_timeout", f"lockstep: wall s to wait for a command (0: no limit; {DEFAULT_WAIT_TIMEOUT_S:g})"),
     ("progress_interval", "wall seconds between 'PROGRESS <t> <events>' lines on stdout (0: none)"),
+    ("diagnostics.every", "steps between /diagnostics arrays"),
+    *(
+        (f"diagnostics.{name}.warn|error", f"thresholds: {health.THRESHOLDS[name].description}")
+        for name in ("end_stop", "root_stress", "energy_balance", "stall")
+    ),
 )
 
 
@@ -116,6 +127,13 @@ class DynamicsNode(Node):
         self.progress_interval = declare(
             self, "progress_interval", 0.0, "wall s between progress lines on stdout", minimum=0.0
         )
+        self.diagnostics_every, self.thresholds = health.declare_thresholds(
+            self, ("end_stop", "root_stress", "energy_balance", "stall")
+        )
+        self.z_max = scenario.actuators.z_max
+        self.strength = scenario.tether.taper.strength if scenario.tether.taper is not None else None
+        self.energy_balance = health.EnergyBalance()
+        self.diagnostics = self.create_publisher(DiagnosticArray, health.DIAGNOSTICS_TOPIC, health.DIAGNOSTICS_QOS)
         self.last_progress = 0.0
         self.created_wall = time.monotonic()
         self.last_wait_report = self.created_wall
@@ -219,13 +237,17 @@ class DynamicsNode(Node):
         if self.exit_code is not None or self.refuse_foreign_publishers():
             return
         waited = time.monotonic() - self.last_step_wall
+        if self.started and self.mode == "lockstep" and waited >= self.thresholds["stall"].warn:
+            what = f"wall s without a command for step {self.run.step + 1} on {topics.COMMAND.name}:"
+            self.publish_diagnostics([self.ratio("stall", waited, what)])
         if self.started and self.mode == "lockstep" and self.command_timeout and waited >= self.command_timeout:
-            stop_node(
-                self,
-                EXIT_TIMED_OUT,
+            reason = (
                 f"no command for step {self.run.step + 1} on {topics.COMMAND.name} for {waited:.1f} s "
-                f"({self.count_publishers(topics.COMMAND.name)} publishers): is the controller running?",
+                f"({self.count_publishers(topics.COMMAND.name)} publishers): is the controller running?"
             )
+            self.publish_diagnostics([health.status(NODE_NAME, "stall", 2, reason)])
+            self.diagnostics.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S))
+            stop_node(self, EXIT_TIMED_OUT, reason)
 
     def refuse_foreign_publishers(self) -> bool:
         """Stop (and return True) if a topic of this run has a publisher that is not of this run."""
@@ -297,9 +319,37 @@ class DynamicsNode(Node):
         messages.sort(key=lambda message: message[0] is not topics.STATE)
         for topic, fields in messages:
             self.publishers_by_topic[topic.name].publish(self.encoders[topic.name](fields))
+        if self.run.step % self.diagnostics_every == 0:
+            self.publish_diagnostics(
+                self.state_health(next(fields for topic, fields in messages if topic is topics.STATE))
+            )
+
+    # ---------------------------------------------------------------- diagnostics
+    def ratio(self, check: str, value: float, what: str) -> DiagnosticStatus:
+        return health.ratio_status(NODE_NAME, check, self.thresholds[check], value, what)
+
+    def state_health(self, state: convert.Fields) -> list[DiagnosticStatus]:
+        """The checks of a state, from the fields published with it."""
+        statuses = []
+        if (use := health.limit_use(state["z"], self.z_max)) is not None:
+            statuses.append(self.ratio("end_stop", use, "|z| / z_max"))
+        stress = max(state["end1_root_stress"], state["end2_root_stress"])
+        if (use := health.limit_use(stress, self.strength)) is not None:
+            statuses.append(self.ratio("root_stress", use, "root stress / strength"))
+        residual = self.energy_balance.residual(
+            state["total_energy"], state["motor_work"], state["axial_work"], state["event_count"]
+        )
+        statuses.append(self.ratio("energy_balance", residual, "relative energy-balance residual"))
+        return statuses
+
+    def publish_diagnostics(self, statuses: list[DiagnosticStatus]) -> None:
+        self.diagnostics.publish(health.array(self.run.time_ns, statuses))
 
     def finish(self) -> None:
         loop_wall = time.monotonic() - self.started_wall
+        if self.run.status is RunStatus.END_STOP:
+            self.publish_diagnostics([health.status(NODE_NAME, "end_stop", 2, stop_description(self.run))])
+        self.diagnostics.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S))
         for name, publisher in self.publishers_by_topic.items():
             if not publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S)):
                 self.get_logger().warning(f"{name}: not every subscriber acknowledged the last messages")

@@ -1,0 +1,121 @@
+"""The subsystem's health on ``/diagnostics`` (``diagnostic_msgs/DiagnosticArray``): checks, levels, thresholds.
+
+Every check is a ratio where more is worse (a limit's use, stress over strength, a relative residual, a
+wait in seconds) against two thresholds, WARN and ERROR, declared as parameters ``diagnostics.<check>.warn``
+and ``diagnostics.<check>.error``. The dynamics and controller nodes publish an array every
+``diagnostics.every`` steps, from values they already hold (the state's outputs, the command and the
+limits), so the lockstep loop is not slowed; a stall or an end stop is published when it happens.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+from tether_ros.nodes.common import declare
+
+DIAGNOSTICS_TOPIC = "/diagnostics"
+DIAGNOSTICS_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+"""Reliable and volatile, as diagnostic_updater's publishers; deep enough for a recorder's pauses."""
+DEFAULT_EVERY = 10
+"""Steps between two arrays: at a few hundred steps per second, a few arrays per second."""
+LEVELS = {0: DiagnosticStatus.OK, 1: DiagnosticStatus.WARN, 2: DiagnosticStatus.ERROR}
+LEVEL_NAMES = ("OK", "WARN", "ERROR")
+
+
+@dataclass(frozen=True)
+class Threshold:
+    warn: float
+    error: float
+    description: str
+
+    def level(self, value: float) -> int:
+        """0, 1 or 2 (OK, WARN, ERROR); NaN (an unknown value) is a WARN."""
+        if math.isnan(value):
+            return 1
+        return 2 if value >= self.error else 1 if value >= self.warn else 0
+
+
+THRESHOLDS = {
+    "torque": Threshold(0.99, math.inf, "|motor torque| / tau_max"),
+    "power": Threshold(0.99, math.inf, "|motor torque x motor rate| / P_max"),
+    "force": Threshold(0.99, math.inf, "|axial force| / F_max"),
+    "end_stop": Threshold(0.8, 0.95, "|z| / z_max (1 - the end-stop margin)"),
+    "root_stress": Threshold(0.5, 1.0, "largest root stress / the material's strength"),
+    "energy_balance": Threshold(1e-6, 1e-3, "|E - E0 - motor work - axial work| / |E0| since the last event"),
+    "stall": Threshold(5.0, 30.0, "wall s without the lockstep moving on (a missing command or state)"),
+}
+"""Every check: default thresholds and what its value is."""
+
+
+def declare_thresholds(node: Node, checks: Iterable[str]) -> tuple[int, dict[str, Threshold]]:
+    """Declare ``diagnostics.every`` and each check's thresholds on ``node``; their values."""
+    every = declare(node, "diagnostics.every", DEFAULT_EVERY, "steps between /diagnostics arrays", minimum=1)
+    found = {}
+    for name in checks:
+        default = THRESHOLDS[name]
+        warn, error = (
+            declare(node, f"diagnostics.{name}.{level}", value, f"{level.upper()} at {default.description} >= this")
+            for level, value in (("warn", default.warn), ("error", default.error))
+        )
+        found[name] = Threshold(warn, error, default.description)
+    return every, found
+
+
+def status(node_name: str, check: str, level: int, message: str, **values: float | str) -> DiagnosticStatus:
+    return DiagnosticStatus(
+        level=LEVELS[level],
+        name=f"{node_name}: {check}",
+        message=message,
+        hardware_id="tether",
+        values=[
+            KeyValue(key=key, value=f"{value:.6g}" if isinstance(value, float) else value)
+            for key, value in values.items()
+        ],
+    )
+
+
+def ratio_status(node_name: str, check: str, threshold: Threshold, value: float, what: str) -> DiagnosticStatus:
+    """The status of a ratio check, its message saying the level and the value."""
+    level = threshold.level(value)
+    message = f"{LEVEL_NAMES[level]}: {what} {value:.3g}" + (
+        f" (WARN at {threshold.warn:g}, ERROR at {threshold.error:g})" if level else ""
+    )
+    return status(node_name, check, level, message, value=value, warn=threshold.warn, error=threshold.error)
+
+
+def array(time_ns: int, statuses: Iterable[DiagnosticStatus]) -> DiagnosticArray:
+    message = DiagnosticArray(status=list(statuses))
+    message.header.stamp.sec, message.header.stamp.nanosec = divmod(time_ns, 1_000_000_000)
+    return message
+
+
+def limit_use(value: float, limit: float | None) -> float | None:
+    """|value| / limit, or None without a (finite) limit: such a check is left out."""
+    if limit is None or not math.isfinite(limit) or limit <= 0.0:
+        return None
+    return abs(value) / limit
+
+
+@dataclass
+class EnergyBalance:
+    """The energy-balance residual of the states: the change of total energy less the actuators' work.
+
+    Events change the energy by design (a capture dissipates, a loss takes energy away), so the balance
+    starts again at the first state checked after an event.
+    """
+
+    event_count: int = -1
+    base: float = 0.0
+
+    def residual(self, total_energy: float, motor_work: float, axial_work: float, event_count: int) -> float:
+        balance = total_energy - motor_work - axial_work
+        if event_count != self.event_count:
+            self.event_count, self.base = event_count, balance
+            return 0.0
+        return abs(balance - self.base) / max(abs(self.base), 1.0)
