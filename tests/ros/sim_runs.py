@@ -5,7 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -34,6 +35,24 @@ def scenario_variant(directory: Path, name: str, file_name: str, edit: Callable[
     path = directory / file_name
     path.write_text(scenario_to_yaml(parse_scenario(document, file_name)), encoding="utf-8")
     return path
+
+
+@contextmanager
+def local_node(name: str) -> Iterator[Any]:
+    """An rclpy node in this test process, destroyed (its endpoints announced gone) before rclpy shuts down.
+
+    Without the explicit destroy, the node's publishers can linger in the domain's graph, where the next
+    test that draws the same domain would see them as another run's.
+    """
+    import rclpy
+
+    rclpy.init()
+    node = rclpy.create_node(name)
+    try:
+        yield node
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
 
 
 def tether_command(*arguments: str) -> list[str]:

@@ -20,6 +20,7 @@ from tether_ros.core.scenario import Time, load_scenario, scenario_to_yaml
 from tests.ros.sim_runs import (
     RUN_TIMEOUT_S,
     SCENARIOS,
+    local_node,
     node_pids,
     recorded_states,
     short_scenario,
@@ -98,7 +99,7 @@ def test_an_invalid_scenario_is_refused_before_any_process_starts(
     path.write_text(text, encoding="utf-8")
     result = tether("sim", str(path), "-o", str(tmp_path / "bag"), environment=ros_environment)
     assert result.returncode == 2
-    assert "facility.mass: Input should be greater than 0" in result.stderr
+    assert "facility.mass: Input should be greater than or equal to 0.001" in result.stderr
     assert not (tmp_path / "bag").exists()
 
 
@@ -142,9 +143,7 @@ def test_an_ad_hoc_request_is_forwarded_and_applied_during_a_paced_run(
         stderr=subprocess.PIPE,
         text=True,
     )
-    rclpy.init()
-    try:
-        node = rclpy.create_node("ad_hoc_requester")
+    with local_node("ad_hoc_requester") as node:
         publisher = node.create_publisher(
             PayloadEventRequest, "/capture_event_node/request", to_rclpy(topics.COMMAND.qos)
         )
@@ -155,8 +154,6 @@ def test_an_ad_hoc_request_is_forwarded_and_applied_during_a_paced_run(
         release = Event(id="ad_hoc_release", kind="release", end=1, fraction=1.0)
         publisher.publish(convert.fill_rclpy(PayloadEventRequest(), convert.event_request_fields(release, 0)))
         _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
-    finally:
-        rclpy.shutdown()
     assert runner.returncode == 0, stderr
     events = read_topic(tmp_path / "bag", topics.EVENTS.name)
     assert list(events.column("id")) == ["ad_hoc_release"]

@@ -96,7 +96,7 @@ def test_a_headless_run_ended_by_sigterm_says_so_and_closes_its_bag(
     tmp_path: Path, ros_environment: dict[str, str]
 ) -> None:
     def long_run(document: dict[str, Any]) -> None:
-        document.update(duration=1.0e7, control_step=1.0)
+        document.update(duration=900_000.0, control_step=1.0)  # minutes headless: it is stopped after 1 s
 
     scenario = scenario_variant(tmp_path, "s1_hanging", "long.yaml", long_run)
     runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "--headless", "-q",

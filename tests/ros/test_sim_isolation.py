@@ -7,6 +7,7 @@ from pathlib import Path
 
 from tests.ros.sim_runs import (
     RUN_TIMEOUT_S,
+    local_node,
     messages_by_topic,
     short_scenario,
     start_tether,
@@ -63,7 +64,6 @@ def test_a_second_run_asked_into_the_domain_of_a_running_one_is_refused_and_the_
 def test_a_run_stops_when_another_program_publishes_on_its_topics(
     tmp_path: Path, ros_environment: dict[str, str]
 ) -> None:
-    import rclpy
     from tether_msgs.msg import PayloadEventRequest
 
     from tether_ros import topics
@@ -72,15 +72,12 @@ def test_a_run_stops_when_another_program_publishes_on_its_topics(
     scenario = short_scenario(tmp_path, "s6_loss_circular_50", duration_s=30000.0)
     runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), environment=ros_environment)
     wait_for_states(tmp_path / "bag", 5, runner)
-    rclpy.init()
-    try:
-        intruder = rclpy.create_node("intruder")
+    with local_node("intruder") as intruder:
         intruder.create_publisher(PayloadEventRequest, topics.EVENT_REQUESTS.name, to_rclpy(topics.EVENTS.qos))
         _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
-    finally:
-        rclpy.shutdown()
     assert runner.returncode == 1, stderr
     assert f"another run or program publishes in ROS domain {ros_environment['ROS_DOMAIN_ID']}" in stderr
-    assert "/tether/event_requests has publishers /capture_event_node, /intruder" in stderr
+    assert "/tether/event_requests has publishers " in stderr
+    assert "/intruder" in stderr
     assert "the bag" in stderr
     assert "is closed" in stderr

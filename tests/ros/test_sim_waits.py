@@ -15,7 +15,7 @@ from tether_ros.bags.reader import BagReader
 from tether_ros.core.scenario import Event
 from tether_ros.runner.processes import executable
 
-from tests.ros.sim_runs import RUN_TIMEOUT_S, scenario_variant, short_scenario, start_tether, tether
+from tests.ros.sim_runs import RUN_TIMEOUT_S, local_node, scenario_variant, short_scenario, start_tether, tether
 
 
 def test_a_run_that_records_some_topics_ends_without_waiting_for_subscribers_on_the_others(
@@ -57,9 +57,7 @@ def test_a_subscriber_started_before_the_run_gets_every_step_with_wait_for(
     def on_state(message: Any) -> None:
         steps.append(message.step)
 
-    rclpy.init()
-    try:
-        node = rclpy.create_node("user_subscriber")
+    with local_node("user_subscriber") as node:
         node.create_subscription(TetherState, topics.STATE.name, on_state, to_rclpy(topics.STATE.qos))
         runner = start_tether(
             "sim", str(scenario), "-o", str(tmp_path / "bag"), "--wait-for", topics.STATE.name,
@@ -71,8 +69,6 @@ def test_a_subscriber_started_before_the_run_gets_every_step_with_wait_for(
         for _ in range(20):  # what is still queued
             rclpy.spin_once(node, timeout_sec=0.05)
         _, stderr = runner.communicate(timeout=RUN_TIMEOUT_S)
-    finally:
-        rclpy.shutdown()
     assert runner.returncode == 0, stderr
     assert f"waiting up to 60 s for a subscriber on {topics.STATE.name} (--wait-for)" in stderr
     assert steps == list(range(21))
@@ -98,9 +94,7 @@ def test_a_paced_run_holds_its_first_step_until_the_scheduled_requests_are_in(
     def on_report(report: Any) -> None:
         reports.append(report.time)
 
-    rclpy.init()
-    try:
-        node = rclpy.create_node("schedule_publisher")
+    with local_node("schedule_publisher") as node:
         node.create_subscription(TetherState, topics.STATE.name, on_state, to_rclpy(topics.STATE.qos))
         node.create_subscription(PayloadEventReport, topics.EVENTS.name, on_report, to_rclpy(topics.EVENTS.qos))
         requests = node.create_publisher(PayloadEventRequest, topics.EVENT_REQUESTS.name, to_rclpy(topics.EVENTS.qos))
@@ -122,7 +116,5 @@ def test_a_paced_run_holds_its_first_step_until_the_scheduled_requests_are_in(
         finally:
             dynamics.terminate()
             output, _ = dynamics.communicate(timeout=RUN_TIMEOUT_S)
-    finally:
-        rclpy.shutdown()
     assert reports == [pytest.approx(0.0, abs=1e-9)], output
     assert states[0] == 0

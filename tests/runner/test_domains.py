@@ -56,3 +56,14 @@ def test_a_domain_id_that_is_not_one_is_refused(tmp_path: Path, value: str) -> N
     not_an_id = f"ROS_DOMAIN_ID='{value}' is not a domain id"
     with pytest.raises(DomainUnavailableError, match=not_an_id), run_domain({"ROS_DOMAIN_ID": value}, tmp_path):
         pass
+
+
+def test_a_domain_just_left_is_the_last_one_taken_again(tmp_path: Path) -> None:
+    with reserved_domain_id(tmp_path) as first:
+        pass
+    taken = []
+    with ExitStack() as stack:
+        for _ in range(len(RESERVABLE_DOMAIN_IDS)):
+            taken.append(stack.enter_context(reserved_domain_id(tmp_path)))
+    assert taken[-1] == first
+    assert sorted(taken) == list(RESERVABLE_DOMAIN_IDS)

@@ -67,6 +67,7 @@ def _try_lock(path: Path, note: str = "") -> IO[str] | None:
     lock_file.truncate()
     lock_file.write(note)
     lock_file.flush()
+    os.utime(lock_file.fileno())  # when it was last taken: see _least_recently_used
     return lock_file
 
 
@@ -90,9 +91,7 @@ def _run_lock_path(lock_dir: Path, domain_id: int) -> Path:
 def reserved_domain_id(lock_dir: Path = DOMAIN_LOCK_DIR, *, for_run: bool = False) -> Iterator[int]:
     """Hold the pool lock on one free ROS domain id (``for_run``: its run lock too) for the block."""
     lock_dir = _lock_directory(lock_dir)
-    candidates = list(RESERVABLE_DOMAIN_IDS)
-    random.shuffle(candidates)
-    for domain_id in candidates:
+    for domain_id in _least_recently_used(lock_dir):
         pool_lock = _try_lock(lock_dir / f"{domain_id}.lock")
         if pool_lock is None:
             continue
@@ -111,6 +110,26 @@ def reserved_domain_id(lock_dir: Path = DOMAIN_LOCK_DIR, *, for_run: bool = Fals
         f"all ROS domain ids {RESERVABLE_DOMAIN_IDS.start}..{RESERVABLE_DOMAIN_IDS.stop - 1} are in use by other "
         f"runs; set {DOMAIN_ID_VARIABLE} to choose one"
     )
+
+
+def _least_recently_used(lock_dir: Path) -> list[int]:
+    """Pool ids, those whose lock was taken longest ago first (in random order among equals).
+
+    A domain just left can still hold the last run's endpoints in the graph of a process that stays (a
+    test process) until their leases run out; so the next run takes another one if it can. The lock
+    files' times say when each was last taken; the shuffle uses the system's randomness, since a test
+    framework may seed the ``random`` module alike for every test.
+    """
+
+    def last_taken(domain_id: int) -> float:
+        try:
+            return (lock_dir / f"{domain_id}.lock").stat().st_mtime
+        except OSError:
+            return 0.0
+
+    candidates = list(RESERVABLE_DOMAIN_IDS)
+    random.SystemRandom().shuffle(candidates)
+    return sorted(candidates, key=last_taken)
 
 
 def _run_note() -> str:
