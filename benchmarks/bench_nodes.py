@@ -8,6 +8,10 @@ pair on the same machine) followed by that work done in one process, so the refe
 to it shows what the node design adds (the recorder, the extra messages, the clock). Prints numbers,
 asserts nothing. The loop's rate is the dynamics node's own count (first step to last); start-up and the
 end-of-run acknowledgement wait are not in it.
+
+Two costs are measured apart, each against the default loop in the same repeat: ``/diagnostics`` (off, that
+is once a run, against every ``diagnostics.every`` = 10 steps, the default) and ``/clock`` every 10 steps
+(``publish.clock_every``) against every step (the default).
 """
 
 from __future__ import annotations
@@ -29,13 +33,16 @@ from tether_ros.core.scenario import Scenario, load_scenario, scenario_to_yaml
 from tether_ros.core.state import Controls
 from tether_ros.runner import outbox
 from tether_ros.runner.domains import reserved_domain_id
-from tether_ros.runner.processes import node_processes
+from tether_ros.runner.processes import node_processes, write_parameters_file
 
 ROOT = Path(__file__).resolve().parents[1]
 ROUND_TRIPS = 10000
 LOOP_STEPS = 10000
 REPEATS = 3
 STEPS_LINE = re.compile(r"(\d+) steps in ([0-9.]+) s wall")
+DIAGNOSTICS_OFF = 10 * LOOP_STEPS
+"""``diagnostics.every`` past the run's end: only the initial state's array is published."""
+DIAGNOSTIC_NODES = ("dynamics_node", "controller_node")
 
 
 def environment(domain_id: int) -> dict[str, str]:
@@ -59,9 +66,11 @@ def bare_round_trips_per_s(domain_id: int) -> float:
     return int(count) / float(seconds)
 
 
-def loop_scenario() -> Scenario:
-    return load_scenario(ROOT / "scenarios" / "s1_hanging.yaml").model_copy(
-        update={"name": "bench_lockstep", "duration": LOOP_STEPS * 0.1, "control_step": 0.1}
+def loop_scenario(clock_every: int = 1) -> Scenario:
+    scenario = load_scenario(ROOT / "scenarios" / "s1_hanging.yaml")
+    publish = scenario.publish.model_copy(update={"clock_every": clock_every})
+    return scenario.model_copy(
+        update={"name": "bench_lockstep", "duration": LOOP_STEPS * 0.1, "control_step": 0.1, "publish": publish}
     )
 
 
@@ -82,13 +91,18 @@ def work_s_per_step() -> float:
     return (time.perf_counter() - started) / run.step
 
 
-def loop_steps_per_s(work_dir: Path, domain_id: int) -> float:
+def loop_steps_per_s(work_dir: Path, domain_id: int, clock_every: int = 1, diagnostics_every: int = 10) -> float:
     """Steps per wall second of the dynamics node's loop (start-up excluded), recorder running."""
-    scenario = loop_scenario()
-    scenario_path = work_dir / "bench_lockstep.yaml"
+    scenario = loop_scenario(clock_every)
+    scenario_path = work_dir / f"bench_lockstep_{clock_every}.yaml"
     scenario_path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
     bag = work_dir / f"bag_{time.monotonic_ns()}"
     processes = node_processes(scenario_path, scenario, bag, work_dir)
+    for process in processes:
+        if process.name in DIAGNOSTIC_NODES:  # a second parameter file: its values override the first's
+            extra = work_dir / f"{process.name}.diagnostics.yaml"
+            write_parameters_file(extra, process.name, {"diagnostics": {"every": diagnostics_every}})  # type: ignore[dict-item]
+            process.command.extend(["--params-file", str(extra)])
     for process in processes:
         process.start(environment(domain_id))
     dynamics = processes[-1]
@@ -106,6 +120,7 @@ def main() -> None:
     # The three are measured in turn, REPEATS times, so that each ratio compares runs seconds apart: this
     # machine's speed drifts by 2x over minutes, which would swamp a ratio of one run of each.
     rows: list[tuple[float, float, float]] = []
+    costs: dict[str, list[float]] = {"diagnostics off": [], "/clock every 10 steps": []}
     with reserved_domain_id() as domain_id, tempfile.TemporaryDirectory(prefix="bench_nodes_") as directory:
         for repeat in range(REPEATS):
             bare = bare_round_trips_per_s(domain_id)
@@ -116,6 +131,13 @@ def main() -> None:
             print(f"run {repeat + 1}: bare rclpy round trips {bare:7.1f} /s, work {work * 1e6:6.1f} us/step, "
                   f"allowed {allowed:7.1f} steps/s, lockstep loop {loop:7.1f} steps/s, ratio {loop / allowed:.2f} "
                   f"(of a bare round trip: {loop / bare:.2f})", flush=True)  # fmt: skip
+            variants = {
+                "diagnostics off": loop_steps_per_s(Path(directory), domain_id, diagnostics_every=DIAGNOSTICS_OFF),
+                "/clock every 10 steps": loop_steps_per_s(Path(directory), domain_id, clock_every=10),
+            }
+            for name, rate in variants.items():
+                costs[name].append(rate / loop)
+                print(f"       {name}: {rate:7.1f} steps/s, {rate / loop:.2f} of the default loop", flush=True)
     ratios = sorted(loop / (1.0 / (1.0 / bare + work)) for bare, work, loop in rows)
     print(f"bare rclpy round trips (TetherCommand, reliable, 2 processes): median "
           f"{statistics.median(bare for bare, _, _ in rows):8.1f} /s")  # fmt: skip
@@ -124,6 +146,9 @@ def main() -> None:
           f"{statistics.median(loop for _, _, loop in rows):8.1f} steps/s")  # fmt: skip
     print(f"full loop / (one round trip + the work): median {statistics.median(ratios):.2f} of {REPEATS} "
           f"(range {ratios[0]:.2f}-{ratios[-1]:.2f}; about 0.9 at the start of this measure)")  # fmt: skip
+    for name, shares in costs.items():
+        print(f"{name} (against /diagnostics every 10 steps and /clock every step): median "
+              f"{statistics.median(shares):.2f} of the default loop's rate")  # fmt: skip
 
 
 if __name__ == "__main__":

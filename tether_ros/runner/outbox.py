@@ -1,16 +1,17 @@
 """What is published at each step boundary, in order: one list that the dynamics node and headless share.
 
-At the boundary that ends step ``k``: ``/clock``, the reports of the events applied during the step and the
-bodies they released, the state, the orbits of the centre of mass and the facility every ``orbit_every``
-steps, every released body's track and orbit every ``released_every`` steps, and the markers every
-``markers_every`` steps (the ``publish`` section of the scenario).
+At the boundary that ends step ``k``: ``/clock`` (every ``clock_every`` steps and at the end), the reports
+of the events applied during the step and the bodies they released, the state, the orbits of the centre of
+mass and the facility every ``orbit_every`` steps, every released body's track and orbit every
+``released_every`` steps, and the markers every ``markers_every`` steps (the ``publish`` section of the
+scenario).
 """
 
 from __future__ import annotations
 
 from tether_ros import convert, topics
 from tether_ros.convert import Fields
-from tether_ros.core.run import Run, StepReport
+from tether_ros.core.run import Run, RunStatus, StepReport
 from tether_ros.core.scenario import Scenario
 
 Message = tuple[topics.Topic, Fields]
@@ -26,7 +27,13 @@ def boundary_messages(run: Run, report: StepReport | None = None) -> list[Messag
     time_ns = run.time_ns
     publish = run.setup.settings
     outputs = report.outputs if report is not None else run.outputs()
-    messages: list[Message] = [(topics.CLOCK, convert.clock_fields(time_ns))]
+    # /clock is the edge's cadence (gazebo_ros's clock publish_rate), read from the scenario as the bag's
+    # metadata is; the last boundary always has one, so that simulation time ends where the run does.
+    clock_every = run.setup.scenario.publish.clock_every
+    last = run.step >= run.setup.step_count or (report is not None and run.status is not RunStatus.RUNNING)
+    messages: list[Message] = []
+    if run.step % clock_every == 0 or last:
+        messages.append((topics.CLOCK, convert.clock_fields(time_ns)))
     if report is not None:
         for event in report.events:
             messages.append((topics.EVENTS, convert.event_report_fields(event, convert.time_to_ns(event.time))))
