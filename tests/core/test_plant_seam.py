@@ -16,7 +16,7 @@ from mcap.reader import make_reader
 
 from tether_ros import cdr, topics
 from tether_ros.bags.writer import BagWriter, WriterOptions
-from tether_ros.core.build import build_run
+from tether_ros.core.build import build_run, event_groups
 from tether_ros.core.constants import MU_EARTH_M3PS2
 from tether_ros.core.control import ControlInputs
 from tether_ros.core.events import Capture, EventKind, EventReport, Release
@@ -200,7 +200,7 @@ def test_a_toy_pendulum_runs_through_the_run_loop_events_and_the_bag_writer(tmp_
     assert plant.layout.index("psi_dot") == 5
     run = Run(setup, schedule_scenario_events=False, model=(plant, start))
     # The gravity gradient swings the bob through the vertical after a quarter of its period (about 840 s).
-    run.request([Event(id="drop", kind="release", end=1, trigger="end1_up", time=0.0, mass=100.0)])
+    run.schedule(event_groups([Event(id="drop", kind="release", end=1, trigger="end1_up", time=0.0, mass=100.0)]))
     bag_dir = tmp_path / "toy"
     encode = cdr.encoder(topics.STATE.type_name)
     reports = []

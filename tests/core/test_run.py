@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from tether_ros.core.build import build_run
+from tether_ros.core.build import build_run, event_groups
 from tether_ros.core.run import Run, RunFinishedError, RunStatus, stop_description
 from tether_ros.core.scenario import Event, Scenario, Velocity, load_scenario
 from tether_ros.core.state import Controls
@@ -47,8 +47,8 @@ def test_an_event_inside_a_step_is_applied_at_its_own_time() -> None:
 def test_events_of_one_group_arriving_as_separate_requests_are_applied_together() -> None:
     setup = build_run(scenario("s7_capture_ideal", duration=10.0))
     run = Run(setup, schedule_scenario_events=False)
-    run.request(setup.scenario.events[:1])
-    run.request(setup.scenario.events[1:])
+    run.schedule(event_groups(setup.scenario.events[:1]))
+    run.schedule(event_groups(setup.scenario.events[1:]))
     (event,) = run.advance(Controls()).events
     assert event.end == 3  # both ends in one impulse
     assert event.spin_rate_after == pytest.approx(event.spin_rate_before, rel=1e-9)

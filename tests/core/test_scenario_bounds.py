@@ -17,7 +17,7 @@ import yaml
 
 from tether_ros.cli.main import main
 from tether_ros.core import scenario as schema
-from tether_ros.core.build import build_run
+from tether_ros.core.build import build_run, event_groups
 from tether_ros.core.run import Run
 from tether_ros.core.scenario import Event, ScenarioError, load_scenario, load_scenario_text, read_yaml
 
@@ -208,7 +208,7 @@ def test_twenty_thousand_events_are_scheduled_in_linear_time() -> None:
     events += [Event(id=f"g{index}", kind="loss", end=1, mass=1e-3, time=5.0, group="g") for index in range(20_000)]
     run = Run(build_run(scenario), schedule_scenario_events=False)
     started = time.monotonic()
-    run.request(events)
+    run.schedule(event_groups(events))
     elapsed = time.monotonic() - started
     assert len(run.pending) == 20_001
     assert len(run.pending[-1].releases) == 20_000

@@ -13,7 +13,7 @@ from dataclasses import InitVar, dataclass, field
 from enum import StrEnum
 from typing import Any
 
-from tether_ros.core.build import RunSetup, event_groups
+from tether_ros.core.build import RunSetup
 from tether_ros.core.control import ControlInputs
 from tether_ros.core.errors import CoreError, EventRefusedError
 from tether_ros.core.events import EventReport
@@ -22,7 +22,6 @@ from tether_ros.core.outputs import TetherOutputs
 from tether_ros.core.plant import Plant
 from tether_ros.core.released import ReleasedBody
 from tether_ros.core.rigid import RigidPlant
-from tether_ros.core.scenario import Event
 from tether_ros.core.schedule import EventGroup, apply_group, joined
 from tether_ros.core.state import Controls
 
@@ -104,10 +103,6 @@ class Run:
         self.pending = []
         if self.schedule_scenario_events:
             self.schedule(self.setup.events)
-
-    def request(self, events: Sequence[Event]) -> None:
-        """Schedule requested events (the dynamics node's requests), turned into core groups at the edge."""
-        self.schedule(event_groups(events))
 
     def schedule(self, groups: Sequence[EventGroup]) -> None:
         """Schedule event groups; one with the id of a pending group joins it (keeping its trigger).

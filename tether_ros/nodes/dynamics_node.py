@@ -44,7 +44,7 @@ from visualization_msgs.msg import MarkerArray
 
 from tether_ros import cdr, convert, topics
 from tether_ros.bags.rclpy_qos import to_rclpy
-from tether_ros.core.build import build_run
+from tether_ros.core.build import build_run, event_groups
 from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.run import Run, RunStatus, StepReport, stop_description
 from tether_ros.core.scenario import ScenarioError
@@ -287,7 +287,7 @@ class DynamicsNode(Node):
             self.get_logger().warning(f"ignoring a second request with id {event.id!r}")
             return
         self.request_ids.add(event.id)
-        self.run.request([event])
+        self.run.schedule(event_groups([event]))
         self.get_logger().info(f"event request {event.id!r} scheduled ({len(self.request_ids)} received)")
 
     # ---------------------------------------------------------------- stepping
