@@ -40,6 +40,7 @@ from tether_ros import cdr, convert, topics
 from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.core.build import build_run
 from tether_ros.core.control import Command, ControlInputs, Controller
+from tether_ros.core.enumerations import EVENT_KINDS
 from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.model import Configuration, EndBody
 from tether_ros.core.rigid import STATE_FIELDS, RigidPlant
@@ -52,8 +53,6 @@ from tether_ros.runner.protocol import DEFAULT_WAIT_TIMEOUT_S, EXIT_TIMED_OUT
 
 NODE_NAME = "controller_node"
 RETRY_PERIOD_S = 0.01
-KIND_NAMES = ("capture", "loss", "release")
-"""PayloadEventRequest.KIND_* in order."""
 
 PARAMETERS = (
     ("scenario", "path of the scenario YAML (its controller section, actuators and bodies)"),
@@ -215,7 +214,7 @@ class ControllerNode(Node):
 
     def on_event(self, report: PayloadEventReport) -> None:
         self.reports_seen += 1
-        kind = KIND_NAMES[report.kind] if report.kind < len(KIND_NAMES) else "unknown"
+        kind = EVENT_KINDS[report.kind] if report.kind < len(EVENT_KINDS) else "unknown"
         self.controller.on_event(kind)
         self.get_logger().info(f"event {report.id!r} ({kind}): modes now {'+'.join(self.controller.modes)}")
         self.retry_held()
