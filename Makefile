@@ -158,7 +158,7 @@ fuzz: build
 	python scripts/fuzz_bags.py --count $(FUZZ_BAGS) || failed="$$failed bags"; \
 	if [ -n "$$failed" ]; then echo "make fuzz: FAILED:$$failed" >&2; exit 1; fi
 
-# Every case of shared/validation.md, headless on 2 processes (a few minutes); bags go to a temporary
+# Every case of docs/validation.md, headless on 2 processes (a few minutes); bags go to a temporary
 # directory. Replaces only the files of its previous generation in docs/validation/.
 report: build
 	@$(ENV) && python -m tether_ros.validation

@@ -1,7 +1,10 @@
 """What the papers report for each validation case, with the source and the tolerance we hold ourselves to.
 
-Papers: 000 Sun et al. (2017), 001 Cartmell et al. (2018), 002 Cartmell and Downie (see
-``shared/seeds/README.md``). Values read off a figure are approximate, and their tolerances are those of
+Papers (the sources of ``docs/validation.md``): 000 Sun, Liu, Qi, Yang, Chen, "Dynamics of motorized
+exchange tether for payloads capture", Adv. Space Res. 59 (2017) 2374-2388; 001 Cartmell, Ganilova,
+Lennon, Shuttleworth, "Motorised exchange space tethers: the dynamics of asymmetrical tethers", MATEC Web
+Conf. 148, 01001 (2018); 002 Cartmell, Downie, "A numerical study of orbit correction for an asymmetrical
+motorised momentum exchange tether". Values read off a figure are approximate, and their tolerances are those of
 the reading; values that only bound a figure's axis range are compared within a factor. The core tests
 (``tests/core/test_validation.py``, ``test_events.py``) assert the same published values with the same
 tolerances; they keep their own copies (a change here must be made there too).
