@@ -44,6 +44,7 @@ setup(
             "capture_event_node = tether_ros.nodes.capture_event_node:main",
             "recorder = tether_ros.nodes.recorder:main",
             "player = tether_ros.nodes.player:main",
+            "foxglove_bridge = tether_ros.nodes.foxglove_bridge:main",
         ],
     },
 )

@@ -22,7 +22,12 @@ from tether_ros.bags.errors import BagError
 from tether_ros.cli.errors import UsageError
 from tether_ros.core.errors import CoreError
 from tether_ros.runner.progress import Progress
-from tether_ros.runner.protocol import CONTROLLERS, DEFAULT_WAIT_TIMEOUT_S, EXTERNAL_CONTROLLER
+from tether_ros.runner.protocol import (
+    CONTROLLERS,
+    DEFAULT_WAIT_TIMEOUT_S,
+    EXTERNAL_CONTROLLER,
+    FOXGLOVE_DEFAULT_PORT,
+)
 
 # The scenario schema (pydantic) and the runner (SciPy, NumPy) are imported where they are used,
 # so that every other `tether` call, `--help` included, starts without them.
@@ -95,6 +100,10 @@ def sim(args: argparse.Namespace) -> int:
     scenario = _load(args.scenario)
     _check_output(args.output)
     wait_for = _wait_for_topics(args)
+    if args.foxglove and args.headless:
+        raise UsageError("--foxglove serves a run through the nodes (drop --headless); `tether play BAG` replays one")
+    if args.port is not None and not args.foxglove:
+        raise UsageError("--port is the port of --foxglove's server: add --foxglove")
     if args.controller == EXTERNAL_CONTROLLER and args.headless:
         raise UsageError("--controller external needs DDS: a headless run has no topics for it (drop --headless)")
     progress = Progress(scenario.duration, enabled=None if not args.quiet else False)
@@ -107,7 +116,10 @@ def sim(args: argparse.Namespace) -> int:
         from tether_ros.runner.domains import DomainUnavailableError
         from tether_ros.runner.processes import ExecutableNotFoundError, RunOptions, run_processes
 
-        options = RunOptions(wait_for=wait_for, wait_timeout_s=args.wait_timeout, controller=args.controller)
+        options = RunOptions(
+            wait_for=wait_for, wait_timeout_s=args.wait_timeout, controller=args.controller,
+            foxglove_port=(FOXGLOVE_DEFAULT_PORT if args.port is None else args.port) if args.foxglove else None,
+        )  # fmt: skip
         announce = None if args.quiet else _announce
         try:
             return run_processes(args.scenario, scenario, args.output, progress, options, announce)
@@ -182,6 +194,12 @@ def _non_negative(text: str) -> float:
     return value
 
 
+def _port(text: str) -> int:
+    if not text.isdigit() or int(text) > 65535:
+        raise argparse.ArgumentTypeError(f"must be a TCP port from 0 to 65535, got {text}")
+    return int(text)
+
+
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = subparsers.add_parser(
         "sim",
@@ -220,5 +238,18 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         help="internal: controller_node (the scenario's controller section); external: start everything but "
         "controller_node and wait (--wait-timeout) for your node publishing tether_msgs/msg/TetherCommand on "
         "/tether/command, which lockstep then runs against (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--foxglove",
+        action="store_true",
+        help="serve the run live to Foxglove: a WebSocket server on 127.0.0.1 (foxglove_bridge) with every topic "
+        "and its ROS 2 schema; open foxglove/tether_ros.json as the layout",
+    )
+    parser.add_argument(
+        "--port",
+        type=_port,
+        default=None,
+        metavar="N",
+        help=f"--foxglove's port (0: any free one; default {FOXGLOVE_DEFAULT_PORT})",
     )
     parser.set_defaults(verb=sim)

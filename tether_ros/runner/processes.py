@@ -42,6 +42,7 @@ from tether_ros.runner.protocol import (
     DEFAULT_WAIT_TIMEOUT_S,
     EARLY_END_STATUSES,
     EXTERNAL_CONTROLLER,
+    FOXGLOVE_PREFIX,
     OUTCOME_PREFIX,
     PROGRESS_PREFIX,
     subscriber_entries,
@@ -68,6 +69,8 @@ class RunOptions:
     """Topics that must each have one more subscriber (the user's) before the first step."""
     wait_timeout_s: float = DEFAULT_WAIT_TIMEOUT_S
     """How long the nodes wait for subscribers, event requests and commands before giving up (0: no limit)."""
+    foxglove_port: int | None = None
+    """``--foxglove``: serve the run live on this port (0: any free one) through foxglove_bridge; None: no."""
     controller: str = CONTROLLERS[0]
     """``internal`` (controller_node) or ``external`` (the user's node publishes /tether/command)."""
 
@@ -150,6 +153,10 @@ class NodeProcess:
         text = [line for line in self._lines() if not line.startswith(PROGRESS_PREFIX)]
         return "\n".join(text[-lines:])
 
+    def line_after(self, prefix: str) -> str | None:
+        """The rest of the node's first line that starts with ``prefix``, once it has printed one."""
+        return next((line.removeprefix(prefix) for line in self._lines() if line.startswith(prefix)), None)
+
     def outcome(self) -> str | None:
         """The sentence of the node's last ``OUTCOME`` line: why it ended, for the user."""
         found = [line.removeprefix(OUTCOME_PREFIX) for line in self._lines() if line.startswith(OUTCOME_PREFIX)]
@@ -181,9 +188,7 @@ def subscriber_counts(
     an external controller is not counted there (it need not use simulation time).
     """
     recorded = {topic.name for topic in recorded_topics(scenario)}
-    counts = {
-        topic.name: int(topic.name in recorded) + wait_for.count(topic.name) for topic in topics.DYNAMICS_OUTPUTS
-    }
+    counts = {topic.name: int(topic.name in recorded) + wait_for.count(topic.name) for topic in topics.DYNAMICS_OUTPUTS}
     counts[topics.STATE.name] += 1
     counts[topics.CLOCK.name] += SIM_TIME_NODES - int(external_controller)
     command = 1 + int(topics.COMMAND.name in recorded) + wait_for.count(topics.COMMAND.name)
@@ -252,8 +257,11 @@ def node_processes(
         dynamics["subscribers"] = subscriber_entries({**dynamics_subscribers, topics.COMMAND.name: command_subscribers})
         dynamics["publishers"] = subscriber_entries({topics.COMMAND.name: 1})
         controller = []
+    # Second in line: stopped just before the recorder, after every node it serves.
+    bridge = [] if options.foxglove_port is None else [node("foxglove_bridge", {"port": options.foxglove_port})]
     return [
         node("recorder", recorder),
+        *bridge,
         *controller,
         node("capture_event_node", {"scenario": scenario_file}),
         node("dynamics_node", dynamics),
@@ -345,7 +353,7 @@ def run_processes(
                 announce(f"waiting up to {options.wait_timeout_s:g} s for a subscriber on {topic} (--wait-for)")
             if options.controller == EXTERNAL_CONTROLLER:
                 announce(external_controller_wait(options.wait_timeout_s))
-        return _run(scenario_path, scenario, output, progress, options, domain, stop_request)
+        return _run(scenario_path, scenario, output, progress, options, domain, stop_request, announce)
 
 
 def _run(
@@ -356,6 +364,7 @@ def _run(
     options: RunOptions,
     domain: Domain,
     stop_request: _StopRequest,
+    announce: Callable[[str], None] | None = None,
 ) -> int:
     environment = environment_for(domain)
     environment.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -368,10 +377,17 @@ def _run(
         if stop_request.signal_number is not None:
             break
         process.start(environment)
+    bridge = next((process for process in processes if process.name == "foxglove_bridge"), None)
     while dynamics.returncode is None and stop_request.signal_number is None:
         dead = [process for process in processes[:-1] if process.returncode is not None]
         if dead:
             return _failed(dead[0], processes, output, log_dir)
+        if bridge is not None and (url := bridge.line_after(FOXGLOVE_PREFIX)) is not None:
+            bridge = None
+            if announce is not None:
+                announce(
+                    f"Foxglove: connect to {url} (Open connection, Foxglove WebSocket; layout foxglove/tether_ros.json)"
+                )
         if (latest := dynamics.last_progress()) is not None:
             progress.update(*latest)
         time.sleep(POLL_INTERVAL_S)
@@ -382,8 +398,7 @@ def _run(
         when = "before the first step" if reached is None else f"at t = {reached[0]:,.1f} s"
         name = signal.Signals(stop_request.signal_number).name
         print(
-            f"tether sim: interrupted ({name}) {when}; {_bag_state(output, statuses['recorder'])}"
-            f" (logs in {log_dir})",
+            f"tether sim: interrupted ({name}) {when}; {_bag_state(output, statuses['recorder'])} (logs in {log_dir})",
             file=sys.stderr,
         )
         return EXIT_INTERRUPTED

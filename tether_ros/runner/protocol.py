@@ -32,6 +32,10 @@ EXTERNAL_CONTROLLER = CONTROLLERS[1]
 
 OUTCOME_PREFIX = "OUTCOME "
 PROGRESS_PREFIX = "PROGRESS "
+FOXGLOVE_DEFAULT_PORT = 8765
+"""Foxglove's own default for a WebSocket connection."""
+FOXGLOVE_PREFIX = "FOXGLOVE "
+"""foxglove_bridge's ``FOXGLOVE ws://HOST:PORT`` line, once its server listens."""
 
 SUBSCRIBERS_SEPARATOR = "="
 """``TOPIC=N`` entries of the dynamics node's ``subscribers`` parameter."""

@@ -1,0 +1,103 @@
+"""`tether sim --foxglove`: a Foxglove WebSocket server with the run's topics and their ROS 2 schemas."""
+
+from __future__ import annotations
+
+import json
+import re
+import select
+import signal
+import subprocess
+import time
+from pathlib import Path
+from typing import Any
+
+from tether_ros import topics
+from tether_ros.bags.types import deserialize
+from tether_ros.nodes.foxglove_bridge import SERVED_TOPICS
+from tether_ros.nodes.foxglove_scene import SCENE_TOPIC, TF_TOPIC
+
+from tests.ros.foxglove_client import SUBPROTOCOL, FoxgloveClient
+from tests.ros.sim_runs import scenario_variant, start_tether, tether
+
+WAIT_S = 30.0
+LAYOUT = Path(__file__).resolve().parents[2] / "foxglove" / "tether_ros.json"
+URL = re.compile(r"Foxglove: connect to ws://([0-9.]+):(\d+)")
+
+
+def _url(runner: subprocess.Popen[str]) -> tuple[str, int]:
+    """The server's address, from the line tether sim prints once the server listens."""
+    assert runner.stderr is not None
+    deadline, seen = time.monotonic() + WAIT_S, ""
+    while time.monotonic() < deadline:
+        if select.select([runner.stderr], [], [], 0.2)[0]:
+            line = runner.stderr.readline()
+            seen += line
+            if match := URL.search(line):
+                return match[1], int(match[2])
+        assert runner.poll() is None, seen + runner.communicate()[1]
+    raise AssertionError(f"no Foxglove address in: {seen}")
+
+
+def test_a_websocket_client_sees_the_run_s_channels_and_decodes_a_tether_state(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    def paced(document: dict[str, Any]) -> None:
+        document.update(duration=2000.0, time={"mode": "paced", "rate": 100.0})
+
+    scenario = scenario_variant(tmp_path, "s6_loss_circular_50", "paced.yaml", paced)
+    runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "--foxglove", "--port", "0",
+                          environment=ros_environment)  # fmt: skip
+    try:
+        host, port = _url(runner)
+        assert host == "127.0.0.1"
+        assert port > 0
+        client = FoxgloveClient(host, port, timeout_s=WAIT_S)
+        assert client.handshake.startswith("HTTP/1.1 101")
+        assert SUBPROTOCOL in client.handshake.lower()
+        client.next_json("serverInfo")
+        channels = {channel["topic"]: channel for channel in client.next_json("advertise")["channels"]}
+        for topic in topics.ALL_TOPICS:
+            assert channels[topic.name]["schemaName"] == topic.type_name
+        state = channels[topics.STATE.name]
+        assert (state["encoding"], state["schemaEncoding"]) == ("cdr", "ros2msg")
+        assert state["schema"].startswith("std_msgs/Header header\nuint64 step")
+        assert channels["/diagnostics"]["schemaName"] == "diagnostic_msgs/msg/DiagnosticArray"
+        assert channels["/tf"]["schemaName"] == "foxglove.FrameTransforms"
+        assert channels["/tether/scene"]["schemaName"] == "foxglove.SceneUpdate"
+        client.send_json({"op": "subscribe", "subscriptions": [{"id": 1, "channelId": state["id"]}]})
+        subscription, _, payload = client.next_message_data()
+        client.close()
+    finally:
+        runner.send_signal(signal.SIGINT)
+        runner.communicate(timeout=WAIT_S)
+    assert subscription == 1
+    message = deserialize(payload, topics.STATE.type_name)
+    assert message.header.frame_id == "eci"
+    assert message.end1_mass == 1000.0
+    assert abs(message.r - 6_870_000.0) < 10_000.0  # the facility on S6's circular orbit
+
+
+def test_foxglove_needs_the_nodes_and_port_needs_foxglove(tmp_path: Path, ros_environment: dict[str, str]) -> None:
+    scenario = str(Path(__file__).resolve().parents[2] / "scenarios" / "s1_hanging.yaml")
+    headless = tether(
+        "sim", scenario, "-o", str(tmp_path / "a"), "--headless", "--foxglove", environment=ros_environment
+    )
+    assert headless.returncode == 2
+    assert "--foxglove serves a run through the nodes" in headless.stderr
+    port = tether("sim", scenario, "-o", str(tmp_path / "b"), "--port", "9000", environment=ros_environment)
+    assert port.returncode == 2
+    assert "add --foxglove" in port.stderr
+
+
+def test_the_layout_shows_topics_the_live_view_serves() -> None:
+    layout = json.loads(LAYOUT.read_text(encoding="utf-8"))
+    served = {name for name, _, _ in SERVED_TOPICS} | {TF_TOPIC, SCENE_TOPIC}
+    panels = layout["configById"]
+    assert {kind.split("!")[0] for kind in panels} >= {"3D", "Plot", "RawMessages", "DiagnosticSummary"}
+    paths = [path["value"] for panel in panels.values() for path in panel.get("paths", [])]
+    keys = ("topicPath", "topicToRender")
+    named = [*paths, *(topic for panel in panels.values() for topic in panel.get("topics", {})),
+             *(panel[key] for panel in panels.values() for key in keys if key in panel)]  # fmt: skip
+    assert {"/tether/state.spin_rate", "/tether/state.com_offset", "/tether/state.end1_root_load"} <= set(paths)
+    for name in named:
+        assert name.split(".")[0] in served, name

@@ -1,0 +1,82 @@
+"""foxglove_bridge: serves a run's topics live to Foxglove, through an embedded foxglove-sdk WebSocket server.
+
+Every topic of the run (the project's, ``/diagnostics``) is subscribed raw and its CDR bytes are logged
+unchanged on a Foxglove channel with the type's ROS 2 schema (``ros2msg`` with its dependencies, as the bags
+store it; message encoding ``cdr``), so Foxglove decodes them as it decodes a bag. The server binds to
+``host`` (127.0.0.1 by default) and ``port`` (0: any free port); the node prints ``FOXGLOVE ws://HOST:PORT``
+on stdout once it listens, for ``tether sim --foxglove`` to tell the user. From each state it also derives
+the 3-D panel's frames (``/tf``) and scene (``/tether/scene``): :mod:`tether_ros.nodes.foxglove_scene`.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Sequence
+
+from rclpy.node import Node
+
+import foxglove
+from tether_ros import topics
+from tether_ros.bags.rclpy_qos import to_rclpy
+from tether_ros.bags.types import MESSAGE_ENCODING, SCHEMA_ENCODING, message_type_info
+from tether_ros.nodes import health
+from tether_ros.nodes.common import NodeConfigurationError, declare, run_node
+from tether_ros.nodes.foxglove_scene import Scene
+from tether_ros.nodes.recorder import message_class
+from tether_ros.runner.protocol import FOXGLOVE_DEFAULT_PORT, FOXGLOVE_PREFIX
+
+NODE_NAME = "foxglove_bridge"
+DEFAULT_PORT = FOXGLOVE_DEFAULT_PORT
+SERVED_TOPICS = (*((topic.name, topic.type_name, to_rclpy(topic.qos)) for topic in topics.ALL_TOPICS),
+                 (health.DIAGNOSTICS_TOPIC, "diagnostic_msgs/msg/DiagnosticArray", health.DIAGNOSTICS_QOS))  # fmt: skip
+
+PARAMETERS = (
+    ("host", "address the WebSocket server binds to (default 127.0.0.1: this machine only)"),
+    ("port", f"TCP port of the WebSocket server (0: any free one; default {DEFAULT_PORT})"),
+)
+
+
+def channel_for(topic: str, type_name: str) -> foxglove.Channel:
+    """A Foxglove channel that carries ``type_name``'s CDR bytes with its ROS 2 schema."""
+    info = message_type_info(type_name)
+    schema = foxglove.Schema(name=type_name, encoding=SCHEMA_ENCODING, data=info.schema_text.encode("utf-8"))
+    return foxglove.Channel(topic, schema=schema, message_encoding=MESSAGE_ENCODING)
+
+
+class FoxgloveBridge(Node):
+    def __init__(self) -> None:
+        super().__init__(NODE_NAME)
+        host = declare(self, "host", "127.0.0.1", "address the server binds to")
+        port = declare(self, "port", DEFAULT_PORT, "TCP port of the server (0: any free one)", maximum=65535)
+        try:
+            self.server = foxglove.start_server(name="tether_ros", host=host, port=port)
+        except RuntimeError as error:  # e.g. the port is in use
+            raise NodeConfigurationError(f"parameter 'port': cannot serve on {host}:{port}: {error}") from None
+        self.channels = {name: channel_for(name, type_name) for name, type_name, _ in SERVED_TOPICS}
+        self.scene = Scene()
+        for name, type_name, qos in SERVED_TOPICS:
+            self.create_subscription(message_class(type_name), name, self._forward(name), qos, raw=True)
+        print(f"{FOXGLOVE_PREFIX}ws://{host}:{self.server.port}", flush=True)
+
+    def _forward(self, topic: str) -> Callable[[bytes], None]:
+        channel = self.channels[topic]
+
+        def on_message(data: bytes) -> None:
+            channel.log(data)
+
+        def on_state(data: bytes) -> None:
+            channel.log(data)
+            self.scene.on_state(data)
+
+        return on_state if topic == topics.STATE.name else on_message
+
+    def on_shutdown(self) -> None:
+        self.server.stop()
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    return run_node(NODE_NAME, __doc__ or "", PARAMETERS, FoxgloveBridge, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

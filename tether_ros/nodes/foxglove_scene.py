@@ -1,0 +1,98 @@
+"""What the Foxglove 3-D panel draws, from each /tether/state: frames and scene entities (no rclpy).
+
+Frames (``/tf`` as Foxglove FrameTransforms): ``eci`` the parent; ``facility`` at the facility with its x axis
+along the tether towards end 1; ``end1`` and ``end2`` at the end bodies. Scene entities (``/tether/scene``,
+Foxglove SceneUpdate, in ``eci``): Earth, the centre of mass's orbit so far, the tether (end 2 to the
+facility to end 1) and spheres for the facility and the ends, drawn ``BODY_SIZE_M`` wide so they show at
+orbit scale. The orbit trail takes a point every ``TRAIL_EVERY`` states, at most ``TRAIL_POINTS``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
+from foxglove.messages import (
+    Color,
+    FrameTransform,
+    FrameTransforms,
+    LinePrimitive,
+    LinePrimitiveLineType,
+    Point3,
+    Pose,
+    Quaternion,
+    SceneEntity,
+    SceneUpdate,
+    SpherePrimitive,
+    Timestamp,
+    Vector3,
+)
+
+from tether_ros import cdr, topics
+from tether_ros.core.orbits import EARTH_RADIUS_M
+
+TF_TOPIC = "/tf"
+SCENE_TOPIC = "/tether/scene"
+BODY_SIZE_M = 2000.0
+TRAIL_EVERY = 10
+TRAIL_POINTS = 5000
+SCENE_EVERY = 10
+"""States between two scene updates (the frames go out with every state)."""
+
+_STATE = cdr.codec(topics.STATE.type_name)
+_POSITIONS = ("facility_position", "com_position", "end1_position", "end2_position")
+_FIELDS = [_STATE.index(name) for name in ("header.stamp.sec", "header.stamp.nanosec", "step")] + [
+    _STATE.index(f"{body}.{axis}") for body in _POSITIONS for axis in "xy"
+]
+_WHITE, _BLUE, _ORANGE = Color(r=1, g=1, b=1, a=1), Color(r=0.2, g=0.4, b=1, a=0.6), Color(r=1, g=0.6, b=0, a=1)
+
+
+def _point(xy: tuple[float, float]) -> Point3:
+    return Point3(x=xy[0], y=xy[1], z=0.0)
+
+
+def _about_z(angle: float) -> Quaternion:
+    return Quaternion(x=0.0, y=0.0, z=math.sin(angle / 2.0), w=math.cos(angle / 2.0))
+
+
+def _sphere(xy: tuple[float, float], size: float, color: Color) -> SpherePrimitive:
+    return SpherePrimitive(pose=Pose(position=Vector3(x=xy[0], y=xy[1], z=0.0), orientation=_about_z(0.0)),
+                           size=Vector3(x=size, y=size, z=size), color=color)  # fmt: skip
+
+
+@dataclass
+class Scene:
+    """Turns each serialised TetherState into frames and, every ``SCENE_EVERY`` states, a scene update."""
+
+    frames: FrameTransformsChannel = field(default_factory=lambda: FrameTransformsChannel(TF_TOPIC))
+    scene: SceneUpdateChannel = field(default_factory=lambda: SceneUpdateChannel(SCENE_TOPIC))
+    trail: list[Point3] = field(default_factory=list)
+
+    def on_state(self, data: bytes) -> None:
+        values = _STATE.decode(data)
+        sec, nanosec, step, *coordinates = (values[index] for index in _FIELDS)
+        facility, com, end1, end2 = (
+            (coordinates[2 * i], coordinates[2 * i + 1]) for i in range(len(_POSITIONS))
+        )
+        stamp = Timestamp(sec, nanosec)
+        along = math.atan2(end1[1] - facility[1], end1[0] - facility[0])
+        self.frames.log(FrameTransforms(transforms=[
+            FrameTransform(timestamp=stamp, parent_frame_id="eci", child_frame_id=name,
+                           translation=Vector3(x=xy[0], y=xy[1], z=0.0), rotation=_about_z(angle))
+            for name, xy, angle in (("facility", facility, along), ("end1", end1, 0.0), ("end2", end2, 0.0))
+        ]))  # fmt: skip
+        if step % TRAIL_EVERY == 0 and len(self.trail) < TRAIL_POINTS:
+            self.trail.append(_point(com))
+        if step % SCENE_EVERY == 0:
+            self.scene.log(SceneUpdate(entities=[
+                SceneEntity(timestamp=stamp, frame_id="eci", id="earth",
+                            spheres=[_sphere((0.0, 0.0), 2.0 * EARTH_RADIUS_M, _BLUE)]),
+                SceneEntity(timestamp=stamp, frame_id="eci", id="orbit", lines=[
+                    LinePrimitive(type=LinePrimitiveLineType.LineStrip, thickness=2.0, scale_invariant=True,
+                                  points=[*self.trail, _point(com)], color=_WHITE)]),
+                SceneEntity(timestamp=stamp, frame_id="eci", id="tether", lines=[
+                    LinePrimitive(type=LinePrimitiveLineType.LineStrip, thickness=3.0, scale_invariant=True,
+                                  points=[_point(end2), _point(facility), _point(end1)], color=_ORANGE)],
+                            spheres=[_sphere(xy, BODY_SIZE_M, _ORANGE) for xy in (facility, end1, end2)]),
+            ]))  # fmt: skip
