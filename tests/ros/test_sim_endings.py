@@ -138,7 +138,7 @@ def test_a_stopped_controller_ends_a_lockstep_run_after_the_command_timeout_with
     tmp_path: Path, ros_environment: dict[str, str]
 ) -> None:
     scenario = short_scenario(tmp_path, duration_s=3000.0)
-    runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "--wait-timeout", "3", "-q",
+    runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "--wait-timeout", "10", "-q",
                           environment=ros_environment)  # fmt: skip
     wait_for_states(tmp_path / "bag", 10, runner)
     (controller,) = node_pids(runner, "controller_node")

@@ -15,6 +15,8 @@ from tests.ros.sim_runs import (
     wait_for_states,
 )
 
+MANY_PUBLISHERS = {"/diagnostics"}
+"""Topics that more than one node of a run publishes (the dynamics and controller nodes' health)."""
 RESERVED_DOMAIN = re.compile(r"ROS domain (\d+) \(reserved for this run")
 
 
@@ -40,7 +42,10 @@ def test_two_concurrent_runs_record_exactly_the_bytes_of_their_solo_runs(
         together = messages_by_topic(tmp_path / f"together_{scenario.stem}")
         assert set(together) == set(solo)
         for topic, messages in solo.items():
-            assert together[topic] == messages, f"{scenario.stem}: {topic} differs from the solo run"
+            if topic in MANY_PUBLISHERS:  # their interleaving is the order of arrival, which no run fixes
+                assert sorted(together[topic]) == sorted(messages), f"{scenario.stem}: {topic} differs"
+            else:
+                assert together[topic] == messages, f"{scenario.stem}: {topic} differs from the solo run"
 
 
 def test_a_second_run_asked_into_the_domain_of_a_running_one_is_refused_and_the_first_goes_on(
