@@ -39,7 +39,7 @@ def test_a_wait_that_runs_out_names_what_is_missing_and_fails(tmp_path: Path, ro
         "-q", environment=ros_environment,
     )  # fmt: skip
     assert result.returncode == 1
-    assert "dynamics_node stopped the run: gave up after 5 s waiting for" in result.stderr
+    assert "dynamics_node stopped the run: gave up after 5 s with nothing new, waiting for" in result.stderr
     assert f"subscribers on {topics.ORBIT.name} 1/2" in result.stderr
     assert "Traceback" not in result.stderr
     assert f"the bag {tmp_path / 'bag'} is closed" in result.stderr

@@ -135,9 +135,9 @@ class DynamicsNode(Node):
         self.energy_balance = health.EnergyBalance()
         self.diagnostics = self.create_publisher(DiagnosticArray, health.DIAGNOSTICS_TOPIC, health.DIAGNOSTICS_QOS)
         self.last_progress = 0.0
-        self.created_wall = time.monotonic()
-        self.last_wait_report = self.created_wall
-        self.last_step_wall = self.created_wall
+        created = time.monotonic()
+        self.last_wait_report = self.last_step_wall = self.waiting_since = created
+        self.last_missing: list[str] = []
         try:
             # Events come from capture_event_node as requests, not from the scenario file.
             self.run = Run(build_run(scenario), schedule_scenario_events=False)
@@ -215,9 +215,11 @@ class DynamicsNode(Node):
             return
         missing = self.waiting_for()
         now = time.monotonic()
+        if missing != self.last_missing:  # something arrived: the bound is on a wait with no progress
+            self.last_missing, self.waiting_since = missing, now
         if missing:
-            if self.startup_timeout and now - self.created_wall >= self.startup_timeout:
-                waited = f"gave up after {self.startup_timeout:g} s waiting for "
+            if self.startup_timeout and now - self.waiting_since >= self.startup_timeout:
+                waited = f"gave up after {self.startup_timeout:g} s with nothing new, waiting for "
                 stop_node(self, EXIT_TIMED_OUT, waited + ", ".join(missing))
             elif now - self.last_wait_report >= WAIT_REPORT_INTERVAL_S:
                 self.last_wait_report = now
