@@ -39,7 +39,11 @@ def node(ros_environment: dict[str, str]) -> Iterator[Node]:
     del ros_environment
     rclpy.init()
     try:
-        yield rclpy.create_node("gnc_engineer")
+        node = rclpy.create_node("gnc_engineer")
+        try:
+            yield node
+        finally:
+            node.destroy_node()  # before shutdown, so that it does not linger into the next test's domain
     finally:
         rclpy.shutdown()
 

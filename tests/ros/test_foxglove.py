@@ -17,11 +17,11 @@ from tether_ros.nodes.foxglove_bridge import SERVED_TOPICS
 from tether_ros.nodes.foxglove_scene import SCENE_TOPIC, TF_TOPIC
 
 from tests.ros.foxglove_client import SUBPROTOCOL, FoxgloveClient
-from tests.ros.sim_runs import scenario_variant, start_tether, tether
+from tests.ros.sim_runs import scenario_variant, short_scenario, start_tether, tether
 
 WAIT_S = 30.0
 LAYOUT = Path(__file__).resolve().parents[2] / "foxglove" / "tether_ros.json"
-URL = re.compile(r"Foxglove: connect to ws://([0-9.]+):(\d+)")
+URL = re.compile(r"Foxglove: connect to ws://([0-9.]+):(\d+)")  # tether sim and tether play
 
 
 def _url(runner: subprocess.Popen[str]) -> tuple[str, int]:
@@ -101,3 +101,26 @@ def test_the_layout_shows_topics_the_live_view_serves() -> None:
     assert {"/tether/state.spin_rate", "/tether/state.com_offset", "/tether/state.end1_root_load"} <= set(paths)
     for name in named:
         assert name.split(".")[0] in served, name
+
+
+def test_tether_play_serves_a_bag_to_foxglove(tmp_path: Path, ros_environment: dict[str, str]) -> None:
+    recorded = tether("sim", str(short_scenario(tmp_path)), "-o", str(tmp_path / "bag"), "--headless", "-q",
+                      environment=ros_environment)  # fmt: skip
+    assert recorded.returncode == 0, recorded.stderr
+    player = start_tether("play", str(tmp_path / "bag"), "--rate", "0.5", "--foxglove", "--port", "0",
+                          environment=ros_environment)  # fmt: skip
+    try:
+        host, port = _url(player)
+        client = FoxgloveClient(host, port, timeout_s=WAIT_S)
+        client.next_json("serverInfo")
+        channels = {channel["topic"]: channel for channel in client.next_json("advertise")["channels"]}
+        assert set(channels) >= {topic.name for topic in topics.ALL_TOPICS} | {TF_TOPIC, SCENE_TOPIC}
+        client.send_json(
+            {"op": "subscribe", "subscriptions": [{"id": 3, "channelId": channels[topics.STATE.name]["id"]}]}
+        )
+        _, _, payload = client.next_message_data()
+        client.close()
+    finally:
+        player.send_signal(signal.SIGINT)
+        player.communicate(timeout=WAIT_S)
+    assert deserialize(payload, topics.STATE.type_name).header.frame_id == "eci"

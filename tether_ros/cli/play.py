@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from tether_ros.bags.errors import BagError
 from tether_ros.cli.errors import UsageError
+from tether_ros.runner.protocol import FOXGLOVE_DEFAULT_PORT, port_number
 
 
 def _comma_list(text: str) -> list[str]:
@@ -33,6 +35,8 @@ def play(args: argparse.Namespace) -> int:
     # Imported where used (rosbags, NumPy), so that the other verbs and --help start without it.
     from tether_ros.bags.reader import BagReader
 
+    if args.port is not None and not args.foxglove:
+        raise UsageError("--port is the port of --foxglove's server: add --foxglove")
     try:
         reader = BagReader(args.bag)
         for topic in [*(args.topics or ()), *(args.wait_for or ())]:
@@ -67,7 +71,22 @@ def play(args: argparse.Namespace) -> int:
         overrides.append(Parameter("topics", value=list(args.topics)))
     if args.wait_for:
         overrides.append(Parameter("wait_for_topics", value=list(args.wait_for)))
-    return run(args=[], parameter_overrides=overrides)
+    if not args.foxglove:
+        return run(args=[], parameter_overrides=overrides)
+    from tether_ros.nodes.foxglove_bridge import LiveView, LiveViewError
+
+    played = {name: topic.type for name, topic in reader.topics.items() if not args.topics or name in args.topics}
+    try:
+        view = LiveView("127.0.0.1", FOXGLOVE_DEFAULT_PORT if args.port is None else args.port, played)
+    except LiveViewError as error:
+        raise UsageError(str(error)) from None
+    print(
+        f"tether play: Foxglove: connect to {view.url} (layout foxglove/tether_ros.json)", file=sys.stderr, flush=True
+    )
+    try:
+        return run(args=[], parameter_overrides=overrides, tap=view.log)
+    finally:
+        view.stop()
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -110,4 +129,11 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         metavar="SECONDS",
         help="longest wait for subscribers (default: %(default)s)",
     )
+    parser.add_argument(
+        "--foxglove", action="store_true", help="also serve the replay to Foxglove (a WebSocket server on 127.0.0.1)"
+    )
+    parser.add_argument(
+        "--port", type=port_number, default=None, metavar="N",
+        help=f"--foxglove's port (0: any free one; default {FOXGLOVE_DEFAULT_PORT})",
+    )  # fmt: skip
     parser.set_defaults(verb=play)

@@ -27,6 +27,7 @@ from tether_ros.runner.protocol import (
     DEFAULT_WAIT_TIMEOUT_S,
     EXTERNAL_CONTROLLER,
     FOXGLOVE_DEFAULT_PORT,
+    port_number,
 )
 
 # The scenario schema (pydantic) and the runner (SciPy, NumPy) are imported where they are used,
@@ -194,12 +195,6 @@ def _non_negative(text: str) -> float:
     return value
 
 
-def _port(text: str) -> int:
-    if not text.isdigit() or int(text) > 65535:
-        raise argparse.ArgumentTypeError(f"must be a TCP port from 0 to 65535, got {text}")
-    return int(text)
-
-
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = subparsers.add_parser(
         "sim",
@@ -247,7 +242,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     )
     parser.add_argument(
         "--port",
-        type=_port,
+        type=port_number,
         default=None,
         metavar="N",
         help=f"--foxglove's port (0: any free one; default {FOXGLOVE_DEFAULT_PORT})",

@@ -43,35 +43,52 @@ def channel_for(topic: str, type_name: str) -> foxglove.Channel:
     return foxglove.Channel(topic, schema=schema, message_encoding=MESSAGE_ENCODING)
 
 
+class LiveViewError(RuntimeError):
+    """The WebSocket server cannot start (e.g. its port is in use); the message names the address."""
+
+
+class LiveView:
+    """The server and one channel per topic; ``log`` forwards a message's CDR bytes (and feeds the scene)."""
+
+    def __init__(self, host: str, port: int, served: dict[str, str]) -> None:
+        try:
+            self.server = foxglove.start_server(name="tether_ros", host=host, port=port)
+        except RuntimeError as error:
+            raise LiveViewError(f"cannot serve Foxglove on {host}:{port}: {error}") from None
+        self.url = f"ws://{host}:{self.server.port}"
+        self.channels = {name: channel_for(name, type_name) for name, type_name in served.items()}
+        self.scene = Scene()
+
+    def log(self, topic: str, data: bytes) -> None:
+        self.channels[topic].log(data)
+        if topic == topics.STATE.name:
+            self.scene.on_state(data)
+
+    def stop(self) -> None:
+        self.server.stop()
+
+
 class FoxgloveBridge(Node):
     def __init__(self) -> None:
         super().__init__(NODE_NAME)
         host = declare(self, "host", "127.0.0.1", "address the server binds to")
         port = declare(self, "port", DEFAULT_PORT, "TCP port of the server (0: any free one)", maximum=65535)
         try:
-            self.server = foxglove.start_server(name="tether_ros", host=host, port=port)
-        except RuntimeError as error:  # e.g. the port is in use
-            raise NodeConfigurationError(f"parameter 'port': cannot serve on {host}:{port}: {error}") from None
-        self.channels = {name: channel_for(name, type_name) for name, type_name, _ in SERVED_TOPICS}
-        self.scene = Scene()
+            self.view = LiveView(host, port, {name: type_name for name, type_name, _ in SERVED_TOPICS})
+        except LiveViewError as error:
+            raise NodeConfigurationError(f"parameter 'port': {error}") from None
         for name, type_name, qos in SERVED_TOPICS:
             self.create_subscription(message_class(type_name), name, self._forward(name), qos, raw=True)
-        print(f"{FOXGLOVE_PREFIX}ws://{host}:{self.server.port}", flush=True)
+        print(f"{FOXGLOVE_PREFIX}{self.view.url}", flush=True)
 
     def _forward(self, topic: str) -> Callable[[bytes], None]:
-        channel = self.channels[topic]
-
         def on_message(data: bytes) -> None:
-            channel.log(data)
+            self.view.log(topic, data)
 
-        def on_state(data: bytes) -> None:
-            channel.log(data)
-            self.scene.on_state(data)
-
-        return on_state if topic == topics.STATE.name else on_message
+        return on_message
 
     def on_shutdown(self) -> None:
-        self.server.stop()
+        self.view.stop()
 
 
 def main(argv: Sequence[str] | None = None) -> int:

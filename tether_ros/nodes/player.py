@@ -16,7 +16,7 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import FrameType
@@ -69,8 +69,12 @@ class PlaySettings:
 class Player(Node):
     """The player node; :meth:`play` publishes the bag once (or until stopped when looping)."""
 
-    def __init__(self, stop: threading.Event | None = None, **node_options: Any) -> None:
+    def __init__(
+        self, stop: threading.Event | None = None, tap: Callable[[str, bytes], None] | None = None, **node_options: Any
+    ) -> None:
         super().__init__(NODE_NAME, **node_options)
+        self.tap = tap
+        """Also given every message published (its topic and CDR bytes): ``tether play --foxglove``."""
         self.settings = self._declare_settings()
         self.stop = stop or threading.Event()
         self.reader = BagReader(self.settings.bag)
@@ -190,6 +194,8 @@ class Player(Node):
                 self._publish_clock(message.log_time_ns)
                 last_clock_ns = message.log_time_ns
             self._bag_publishers[message.topic].publish(message.data)
+            if self.tap is not None:
+                self.tap(message.topic, message.data)
             published += 1
         self.published += published
         return published
@@ -213,7 +219,11 @@ class Player(Node):
                 self.get_logger().warning(f"{publisher.topic_name}: not every message was acknowledged")
 
 
-def run(args: list[str] | None = None, parameter_overrides: Sequence[Parameter] = ()) -> int:
+def run(
+    args: list[str] | None = None,
+    parameter_overrides: Sequence[Parameter] = (),
+    tap: Callable[[str, bytes], None] | None = None,
+) -> int:
     """Play a bag in this process; SIGINT and SIGTERM stop it cleanly. Returns an exit status."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     stop = threading.Event()
@@ -225,7 +235,7 @@ def run(args: list[str] | None = None, parameter_overrides: Sequence[Parameter] 
     previous = {sig: signal.signal(sig, request_stop) for sig in (signal.SIGINT, signal.SIGTERM)}
     player: Player | None = None
     try:
-        player = Player(stop, parameter_overrides=list(parameter_overrides))
+        player = Player(stop, tap, parameter_overrides=list(parameter_overrides))
         published = player.play()
         player.get_logger().info(f"published {published} messages from {player.settings.bag}")
     except BagError as error:

@@ -7,6 +7,7 @@ the sentence instead of a log tail. The dynamics node also prints ``PROGRESS <t>
 
 from __future__ import annotations
 
+import argparse
 from collections.abc import Iterable
 
 EXIT_OK = 0
@@ -35,6 +36,16 @@ PROGRESS_PREFIX = "PROGRESS "
 FOXGLOVE_DEFAULT_PORT = 8765
 """Foxglove's own default for a WebSocket connection."""
 FOXGLOVE_PREFIX = "FOXGLOVE "
+MAX_PORT = 65535
+
+
+def port_number(text: str) -> int:
+    """``--port``: a TCP port from 0 (any free one) to 65535; otherwise argparse's error, saying so."""
+    if not text.isdigit() or int(text) > MAX_PORT:
+        raise argparse.ArgumentTypeError(f"must be a TCP port from 0 to {MAX_PORT}, got {text}")
+    return int(text)
+
+
 """foxglove_bridge's ``FOXGLOVE ws://HOST:PORT`` line, once its server listens."""
 
 SUBSCRIBERS_SEPARATOR = "="
