@@ -24,6 +24,7 @@ from tether_msgs.srv import RequestPayloadEvent
 from tether_ros import convert, topics
 from tether_ros.bags.analysis import read_topic
 from tether_ros.bags.rclpy_qos import to_rclpy
+from tether_ros.bags.reader import BagReader
 from tether_ros.core.scenario import Event
 from tether_ros.runner.processes import executable
 
@@ -183,6 +184,10 @@ def test_the_spin_to_action_reaches_its_target_within_the_limits_reports_feedbac
         runner.send_signal(signal.SIGINT)
         stderr = runner.communicate(timeout=WAIT_S)[1]
     assert runner.returncode == 130, stderr
+    log = [message.msg for _, message in BagReader(tmp_path / "bag").decoded_messages("/rosout")
+           if message.name == "controller_node"]  # fmt: skip
+    assert any(line.startswith("refused bandwidth = -1.0: bandwidth: must be > 0") for line in log)
+    assert "set bandwidth = 0.05: modes now constant" in log
     modes = list(read_topic(tmp_path / "bag", topics.COMMAND.name).column("mode"))
     assert modes[0] == "constant"
     assert "spin_rate" in modes

@@ -5,6 +5,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from tether_ros.bags.reader import BagReader
+
 from tests.ros.sim_runs import (
     RUN_TIMEOUT_S,
     local_node,
@@ -17,6 +19,9 @@ from tests.ros.sim_runs import (
 
 MANY_PUBLISHERS = {"/diagnostics"}
 """Topics that more than one node of a run publishes (the dynamics and controller nodes' health)."""
+RUN_NODES = {"dynamics_node", "controller_node", "capture_event_node", "recorder"}
+LOGS = {"/rosout"}
+"""The nodes' log lines: stamped with wall time, never the same bytes twice (another run's would name its nodes)."""
 RESERVED_DOMAIN = re.compile(r"ROS domain (\d+) \(reserved for this run")
 
 
@@ -42,7 +47,12 @@ def test_two_concurrent_runs_record_exactly_the_bytes_of_their_solo_runs(
         together = messages_by_topic(tmp_path / f"together_{scenario.stem}")
         assert set(together) == set(solo)
         for topic, messages in solo.items():
-            if topic in MANY_PUBLISHERS:  # their interleaving is the order of arrival, which no run fixes
+            if topic in LOGS:  # only this run's nodes wrote them
+                names = {
+                    line.name for _, line in BagReader(tmp_path / f"together_{scenario.stem}").decoded_messages(topic)
+                }
+                assert names <= RUN_NODES, f"{scenario.stem}: {topic} has lines of {names - RUN_NODES}"
+            elif topic in MANY_PUBLISHERS:  # their interleaving is the order of arrival, which no run fixes
                 assert sorted(together[topic]) == sorted(messages), f"{scenario.stem}: {topic} differs"
             else:
                 assert together[topic] == messages, f"{scenario.stem}: {topic} differs from the solo run"

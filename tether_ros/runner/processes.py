@@ -57,6 +57,7 @@ STOP_TIMEOUT_S = 15.0
 LOG_TAIL_LINES = 20
 LOG_DIR_NAME_CHARS = 40
 """Characters of the scenario's name in its log directory's name (a long name must not make it too long)."""
+PARAMETER_EVENTS_TOPIC = "/parameter_events"
 SIM_TIME_NODES = 3
 """The dynamics, controller and capture-event nodes: each subscribes to /clock (use_sim_time)."""
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
@@ -231,6 +232,9 @@ def node_processes(
         "scenario_name": scenario.name,
         "scenario_file": scenario_file,
         "compression": record.compression,
+        # /rosout too (the recorder leaves it out by default): the log of a run, the controller's parameter
+        # changes and refusals among it, stays with its bag.
+        "exclude": [PARAMETER_EVENTS_TOPIC],
     }
     if record.topics != "all":
         recorder["topics"] = list(record.topics)
