@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import re
 import select
 import signal
@@ -11,10 +12,12 @@ import time
 from pathlib import Path
 from typing import Any
 
+import pytest
+
 from tether_ros import topics
 from tether_ros.bags.types import deserialize
 from tether_ros.nodes.foxglove_bridge import SERVED_TOPICS
-from tether_ros.nodes.foxglove_scene import SCENE_TOPIC, TF_TOPIC
+from tether_ros.nodes.foxglove_scene import CONIC_REACH, SCENE_TOPIC, TF_TOPIC, conic_points
 
 from tests.ros.foxglove_client import SUBPROTOCOL, FoxgloveClient
 from tests.ros.sim_runs import scenario_variant, short_scenario, start_tether, tether
@@ -124,3 +127,18 @@ def test_tether_play_serves_a_bag_to_foxglove(tmp_path: Path, ros_environment: d
         player.send_signal(signal.SIGINT)
         player.communicate(timeout=WAIT_S)
     assert deserialize(payload, topics.STATE.type_name).header.frame_id == "eci"
+
+
+def test_a_released_body_s_conic_is_its_ellipse_or_its_open_branch_out_to_the_reach() -> None:
+    def radii(points: list[tuple[float, float]]) -> list[float]:
+        return [math.hypot(x, y) for x, y in points]
+
+    circle = radii(conic_points(7.0e6, 0.0, 0.3))
+    assert min(circle) == pytest.approx(7.0e6) and max(circle) == pytest.approx(7.0e6)  # noqa: PT018
+    ellipse = conic_points(7.0e6, 0.5, math.pi / 2)
+    assert max(radii(ellipse)) == pytest.approx(7.0e6 * 1.5 / 0.5)  # the apogee, (1 + e) / (1 - e) r_p
+    perigee = min(ellipse, key=lambda point: math.hypot(*point))
+    assert perigee == pytest.approx((0.0, 7.0e6), abs=1.0)  # along the argument of perigee
+    hyperbola = radii(conic_points(7.0e6, 1.5, 0.0))
+    assert min(hyperbola) == pytest.approx(7.0e6)
+    assert max(hyperbola) == pytest.approx(CONIC_REACH * 7.0e6)

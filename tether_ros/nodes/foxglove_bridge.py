@@ -63,6 +63,8 @@ class LiveView:
         self.channels[topic].log(data)
         if topic == topics.STATE.name:
             self.scene.on_state(data)
+        elif topic == topics.ORBIT.name:
+            self.scene.on_orbit(data)
 
     def stop(self) -> None:
         self.server.stop()

@@ -4,7 +4,9 @@ Frames (``/tf`` as Foxglove FrameTransforms): ``eci`` the parent; ``facility`` a
 along the tether towards end 1; ``end1`` and ``end2`` at the end bodies. Scene entities (``/tether/scene``,
 Foxglove SceneUpdate, in ``eci``): Earth, the centre of mass's orbit so far, the tether (end 2 to the
 facility to end 1) and spheres for the facility and the ends, drawn ``BODY_SIZE_M`` wide so they show at
-orbit scale. The orbit trail takes a point every ``TRAIL_EVERY`` states, at most ``TRAIL_POINTS``.
+orbit scale; each released body (from its ``/tether/orbit`` elements) as a sphere on its conic, drawn out to
+``CONIC_REACH`` perigee radii when the conic is open. The orbit trail takes a point every ``TRAIL_EVERY``
+states, at most ``TRAIL_POINTS``.
 """
 
 from __future__ import annotations
@@ -39,11 +41,20 @@ TRAIL_EVERY = 10
 TRAIL_POINTS = 5000
 SCENE_EVERY = 10
 """States between two scene updates (the frames go out with every state)."""
+CONIC_POINTS = 181
+CONIC_REACH = 20.0
+"""An open conic (or a long ellipse) is drawn out to this many perigee radii."""
+OWN_BODIES = ("com", "facility")
+"""OrbitElements.body of the tether's own orbits; any other names a released body."""
 
 _STATE = cdr.codec(topics.STATE.type_name)
 _POSITIONS = ("facility_position", "com_position", "end1_position", "end2_position")
 _FIELDS = [_STATE.index(name) for name in ("header.stamp.sec", "header.stamp.nanosec", "step")] + [
     _STATE.index(f"{body}.{axis}") for body in _POSITIONS for axis in "xy"
+]
+_ORBIT = cdr.codec(topics.ORBIT.type_name)
+_ORBIT_FIELDS = [
+    _ORBIT.index(name) for name in ("body", "perigee_radius", "eccentricity", "argument_of_perigee", "true_anomaly")
 ]
 _WHITE, _BLUE, _ORANGE = Color(r=1, g=1, b=1, a=1), Color(r=0.2, g=0.4, b=1, a=0.6), Color(r=1, g=0.6, b=0, a=1)
 
@@ -61,6 +72,21 @@ def _sphere(xy: tuple[float, float], size: float, color: Color) -> SpherePrimiti
                            size=Vector3(x=size, y=size, z=size), color=color)  # fmt: skip
 
 
+def conic_points(perigee_radius: float, eccentricity: float, argument_of_perigee: float) -> list[tuple[float, float]]:
+    """Points of a planar conic about Earth's centre (``r = p / (1 + e cos nu)``, perigee along the argument)."""
+    semi_latus = perigee_radius * (1.0 + eccentricity)
+    reach = CONIC_REACH * perigee_radius
+    # nu where r reaches ``reach`` (the whole ellipse when its apogee is closer); an open conic stops there.
+    cos_limit = (semi_latus / reach - 1.0) / eccentricity if eccentricity > 0.0 else -1.0
+    limit = math.pi if cos_limit <= -1.0 else math.acos(cos_limit)
+    points = []
+    for index in range(CONIC_POINTS):
+        nu = -limit + 2.0 * limit * index / (CONIC_POINTS - 1)
+        radius = semi_latus / (1.0 + eccentricity * math.cos(nu))
+        points.append((radius * math.cos(argument_of_perigee + nu), radius * math.sin(argument_of_perigee + nu)))
+    return points
+
+
 @dataclass
 class Scene:
     """Turns each serialised TetherState into frames and, every ``SCENE_EVERY`` states, a scene update."""
@@ -68,6 +94,17 @@ class Scene:
     frames: FrameTransformsChannel = field(default_factory=lambda: FrameTransformsChannel(TF_TOPIC))
     scene: SceneUpdateChannel = field(default_factory=lambda: SceneUpdateChannel(SCENE_TOPIC))
     trail: list[Point3] = field(default_factory=list)
+    released: dict[str, tuple[list[tuple[float, float]], tuple[float, float]]] = field(default_factory=dict)
+    """Released body: its conic and its position, from its latest elements."""
+
+    def on_orbit(self, data: bytes) -> None:
+        values = _ORBIT.decode(data)
+        body, perigee_radius, eccentricity, argument, true_anomaly = (values[index] for index in _ORBIT_FIELDS)
+        if body in OWN_BODIES:
+            return
+        radius = perigee_radius * (1.0 + eccentricity) / (1.0 + eccentricity * math.cos(true_anomaly))
+        position = (radius * math.cos(argument + true_anomaly), radius * math.sin(argument + true_anomaly))
+        self.released[body] = (conic_points(perigee_radius, eccentricity, argument), position)
 
     def on_state(self, data: bytes) -> None:
         values = _STATE.decode(data)
@@ -95,4 +132,9 @@ class Scene:
                     LinePrimitive(type=LinePrimitiveLineType.LineStrip, thickness=3.0, scale_invariant=True,
                                   points=[_point(end2), _point(facility), _point(end1)], color=_ORANGE)],
                             spheres=[_sphere(xy, BODY_SIZE_M, _ORANGE) for xy in (facility, end1, end2)]),
+                *(SceneEntity(timestamp=stamp, frame_id="eci", id=f"released/{body}", lines=[
+                    LinePrimitive(type=LinePrimitiveLineType.LineStrip, thickness=1.5, scale_invariant=True,
+                                  points=[_point(xy) for xy in conic], color=_WHITE)],
+                              spheres=[_sphere(position, BODY_SIZE_M, _WHITE)])
+                  for body, (conic, position) in self.released.items()),
             ]))  # fmt: skip
