@@ -145,7 +145,8 @@ def main() -> None:
     print(f"lockstep loop, 3 nodes + recorder (S1, {LOOP_STEPS} steps of 0.1 s): median "
           f"{statistics.median(loop for _, _, loop in rows):8.1f} steps/s")  # fmt: skip
     print(f"full loop / (one round trip + the work): median {statistics.median(ratios):.2f} of {REPEATS} "
-          f"(range {ratios[0]:.2f}-{ratios[-1]:.2f}; about 0.9 at the start of this measure)")  # fmt: skip
+          f"(range {ratios[0]:.2f}-{ratios[-1]:.2f}; the work leaves out rclpy's cost of publishing the step's "
+          f"messages, 90-140 us each)")  # fmt: skip
     for name, shares in costs.items():
         print(f"{name} (against /diagnostics every 10 steps and /clock every step): median "
               f"{statistics.median(shares):.2f} of the default loop's rate")  # fmt: skip
