@@ -38,7 +38,7 @@ ENV := source scripts/env.bash
 UNDERLAY_ENV := source scripts/env.bash --underlay
 
 REQUIREMENTS := requirements/requirements.txt requirements/constraints.txt
-MSG_INPUTS := msg_defs/package.xml msg_defs/CMakeLists.txt $(wildcard msg_defs/msg/*.msg)
+MSG_INPUTS := msg_defs/package.xml msg_defs/CMakeLists.txt $(wildcard msg_defs/msg/*.msg msg_defs/srv/*.srv msg_defs/action/*.action)
 PKG_INPUTS := package.xml setup.py setup.cfg resource/tether_ros $(wildcard scenarios/*.yaml)
 # colcon's own output stays in log/; a failed package's log is printed (colcon_failed below).
 # Builds take a lock: ./tether may start `make build` while another build runs in the same tree.
