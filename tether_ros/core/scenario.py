@@ -41,7 +41,7 @@ class ScenarioError(ValueError):
     """A scenario file that cannot be run; the message names the file and the key."""
 
 
-class _KeyedError(ValueError):
+class KeyedValueError(ValueError):
     """Raised by a cross-section check, naming the key (relative to the section) that is wrong."""
 
     def __init__(self, key: str, message: str) -> None:
@@ -192,7 +192,7 @@ class Tether(_Section):
         else:
             exponent = self.material_density * taper.design_tip_speed**2 / (2.0 * taper.strength)
             if not exponent <= MAX_TAPER_EXPONENT:
-                raise _KeyedError(
+                raise KeyedValueError(
                     "taper.design_tip_speed",
                     f"{taper.design_tip_speed} m/s makes the taper exponent rho V_d^2 / (2 sigma) {exponent:.4g}, "
                     f"above {MAX_TAPER_EXPONENT:g}: the tether's density would overflow",
@@ -211,7 +211,7 @@ class Tether(_Section):
                 ),
             )
         if not mass <= MAX_MASS_KG:
-            raise _KeyedError(key, f"makes a tether of {mass:.4g} kg, more than {MAX_MASS_KG:g} kg")
+            raise KeyedValueError(key, f"makes a tether of {mass:.4g} kg, more than {MAX_MASS_KG:g} kg")
         return self
 
 
@@ -288,7 +288,7 @@ class ComOrbit(_Section):
         if self.eccentricity is not None:
             apogee = self.perigee_radius * (1.0 + self.eccentricity) / (1.0 - self.eccentricity)
             if not apogee <= MAX_ORBIT_RADIUS_M:
-                raise _KeyedError(
+                raise KeyedValueError(
                     "eccentricity",
                     f"puts the apogee at {apogee:.4g} m, beyond {MAX_ORBIT_RADIUS_M:g} m "
                     "(the Earth's sphere of influence)",
@@ -345,9 +345,9 @@ class Controller(_Section):
     def _gains_present(self) -> Controller:
         wanted = set(self.modes).union(*self.on_event.values())
         if "spin_rate" in wanted and self.spin_rate is None:
-            raise _KeyedError("spin_rate", "mode spin_rate needs a spin_rate section")
+            raise KeyedValueError("spin_rate", "mode spin_rate needs a spin_rate section")
         if len(set(self.modes)) != len(self.modes):
-            raise _KeyedError("modes", "must not repeat a mode")
+            raise KeyedValueError("modes", "must not repeat a mode")
         return self
 
 
@@ -455,10 +455,10 @@ class Scenario(_Section):
     @model_validator(mode="after")
     def _cross_checks(self) -> Scenario:
         if self.control_step > self.duration:
-            raise _KeyedError("control_step", f"must not exceed duration ({self.duration} s)")
+            raise KeyedValueError("control_step", f"must not exceed duration ({self.duration} s)")
         steps = self.duration / self.control_step
         if steps > MAX_CONTROL_STEPS:
-            raise _KeyedError(
+            raise KeyedValueError(
                 "control_step",
                 f"{self.control_step} s makes {steps:.4g} steps of duration {self.duration} s, more than "
                 f"{MAX_CONTROL_STEPS:,}",
@@ -467,29 +467,29 @@ class Scenario(_Section):
         self._check_initial_position()
         z_max = self.actuators.z_max
         if z_max is not None and z_max >= self.tether.half_length:
-            raise _KeyedError(
+            raise KeyedValueError(
                 "actuators.z_max", f"{z_max} m must be below tether.half_length ({self.tether.half_length} m)"
             )
         reaction = self.actuators.motor_reaction
         if (self.outrigger is not None) != (reaction == "outrigger"):
-            raise _KeyedError(
+            raise KeyedValueError(
                 "actuators.motor_reaction", "must be 'outrigger' exactly when an outrigger section is given"
             )
         wanted_modes = set(self.controller.modes).union(*self.controller.on_event.values())
         if "axial_reset" in wanted_modes and not self.axial_drive:
-            raise _KeyedError("axial_drive", "controller mode axial_reset needs axial_drive: true")
+            raise KeyedValueError("axial_drive", "controller mode axial_reset needs axial_drive: true")
         seen: set[str] = set()
         first_of_group: dict[str, Event] = {}
         for index, event in enumerate(self.events):
             if event.id in seen:
-                raise _KeyedError(f"events.{index}.id", f"duplicate id {event.id!r}")
+                raise KeyedValueError(f"events.{index}.id", f"duplicate id {event.id!r}")
             seen.add(event.id)
             if not event.group:
                 continue
             first = first_of_group.setdefault(event.group, event)
             for key in ("kind", "trigger", "time"):
                 if getattr(event, key) != getattr(first, key):
-                    raise _KeyedError(
+                    raise KeyedValueError(
                         f"events.{index}.{key}", f"differs from {first.id!r} in the same group {event.group!r}"
                     )
         return self
@@ -517,7 +517,7 @@ class Scenario(_Section):
                 rates += [("controller.spin_rate.target_tip_speed", spin.target_tip_speed / shortest_tip_radius)]
         for key, rate in rates:
             if rate is not None and not abs(rate) <= max_rate(self.duration):
-                raise _KeyedError(
+                raise KeyedValueError(
                     key,
                     f"{rate:.4g} rad/s turns more than {MAX_TURNS:g} times in {self.duration} s "
                     f"(at most {max_rate(self.duration):.4g} rad/s)",
@@ -529,7 +529,7 @@ class Scenario(_Section):
             gains += [("controller.spin_rate.bandwidth", 2.0 * spin.bandwidth)]
         for key, gain in gains:
             if not gain * step <= MAX_LOOP_GAIN_PER_STEP:
-                raise _KeyedError(
+                raise KeyedValueError(
                     key,
                     f"makes a loop gain of {gain:.4g} 1/s, above {MAX_LOOP_GAIN_PER_STEP:g} per control step of "
                     f"{step} s: the loop, sampled once a step, would be unstable",
@@ -542,23 +542,23 @@ class Scenario(_Section):
         if coordinates is not None:
             z_max = self.actuators.z_max
             if not abs(coordinates.z) < half_length:
-                raise _KeyedError(
+                raise KeyedValueError(
                     "initial_state.coordinates.z", f"{coordinates.z} m is off the tether (half_length {half_length} m)"
                 )
             if z_max is not None and not abs(coordinates.z) <= z_max:
-                raise _KeyedError("initial_state.coordinates.z", f"{coordinates.z} m is beyond actuators.z_max")
+                raise KeyedValueError("initial_state.coordinates.z", f"{coordinates.z} m is beyond actuators.z_max")
             # The coordinates the model holds fixed have no rate (and beta no angle) to start from.
             if not self.axial_drive and coordinates.z_dot != 0.0:
-                raise _KeyedError("initial_state.coordinates.z_dot", "must be 0 without axial_drive: true")
+                raise KeyedValueError("initial_state.coordinates.z_dot", "must be 0 without axial_drive: true")
             for name in ("beta", "beta_dot"):
                 if self.outrigger is None and getattr(coordinates, name) != 0.0:
-                    raise _KeyedError(f"initial_state.coordinates.{name}", "must be 0 without an outrigger")
+                    raise KeyedValueError(f"initial_state.coordinates.{name}", "must be 0 without an outrigger")
             key, lowest = "initial_state.coordinates.r", coordinates.r
         else:
             assert orbit is not None  # InitialState requires one of the two forms
             key, lowest = "initial_state.com_orbit.perigee_radius", orbit.perigee_radius
         if not lowest - half_length > EARTH_RADIUS_M:
-            raise _KeyedError(
+            raise KeyedValueError(
                 key,
                 f"{lowest} m puts the tether (half_length {half_length} m) into the Earth (radius {EARTH_RADIUS_M} m)",
             )
@@ -623,12 +623,13 @@ _SafeLoaderWithFloats.add_implicit_resolver(
 )
 
 
-def _describe(error: ValidationError, source: str) -> str:
+def describe_validation_error(error: ValidationError, source: str) -> str:
+    """One line per problem, ``SOURCE: dotted.key: message``, as every schema of the project reports them."""
     lines = []
     for problem in error.errors():
         parts = [str(part) for part in problem["loc"]]
         cause = problem.get("ctx", {}).get("error")
-        if isinstance(cause, _KeyedError):
+        if isinstance(cause, KeyedValueError):
             parts.append(cause.key)
         location = ".".join(parts) or "(top level)"
         message = problem["msg"].removeprefix("Value error, ")
@@ -647,7 +648,7 @@ def parse_scenario(document: Any, source: str = "<scenario>") -> Scenario:
     try:
         return Scenario.model_validate(document)
     except ValidationError as error:
-        raise ScenarioError(_describe(error, source)) from None
+        raise ScenarioError(describe_validation_error(error, source)) from None
 
 
 def read_yaml(text: str, source: str = "<scenario>") -> Any:

@@ -16,7 +16,15 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from tether_ros.core.scenario import Scenario, ScenarioError, load_scenario, parse_scenario, read_yaml
+from tether_ros.core.scenario import (
+    KeyedValueError,
+    Scenario,
+    ScenarioError,
+    describe_validation_error,
+    load_scenario,
+    parse_scenario,
+    read_yaml,
+)
 from tether_ros.sweep import paths
 from tether_ros.sweep.errors import SweepError
 from tether_ros.sweep.metrics import METRICS
@@ -195,24 +203,18 @@ class SweepSpec(_Strict):
         columns = [parameter.column for parameter in self.parameters]
         for index, column in enumerate(columns):
             if column in columns[:index]:
-                raise _KeyedError(f"parameters.{index}.name", f"{column!r} names two parameters")
+                raise KeyedValueError(f"parameters.{index}.name", f"{column!r} names two parameters")
         for index, parameter in enumerate(self.parameters):
             if parameter.values is not None and len({repr(value) for value in parameter.values}) != len(
                 parameter.values
             ):
-                raise _KeyedError(f"parameters.{index}.values", "must not repeat a value (cases would repeat)")
+                raise KeyedValueError(f"parameters.{index}.values", "must not repeat a value (cases would repeat)")
         for index, section in enumerate(self.sections):
             if len(section) != 1 or next(iter(section)) not in columns:
-                raise _KeyedError(
+                raise KeyedValueError(
                     f"sections.{index}", f"must be one {{parameter: value}} (parameters: {', '.join(columns)})"
                 )
         return self
-
-
-class _KeyedError(ValueError):
-    def __init__(self, key: str, message: str) -> None:
-        super().__init__(message)
-        self.key = key
 
 
 @dataclass(frozen=True)
@@ -230,22 +232,6 @@ class LoadedSweep:
         return document
 
 
-def _describe(error: ValidationError, source: str) -> str:
-    lines = []
-    for problem in error.errors():
-        parts = [str(part) for part in problem["loc"]]
-        cause = problem.get("ctx", {}).get("error")
-        if isinstance(cause, _KeyedError):
-            parts.append(cause.key)
-        message = problem["msg"].removeprefix("Value error, ")
-        if problem["type"] == "extra_forbidden":
-            message = "unknown key"
-        elif problem["type"] == "missing":
-            message = "missing required key"
-        lines.append(f"{source}: {'.'.join(parts) or '(top level)'}: {message}")
-    return "\n".join(lines)
-
-
 def parse_sweep(document: Any, source: str = "<sweep>") -> SweepSpec:
     """Validate a parsed YAML document as a sweep (not yet against its base scenario)."""
     if not isinstance(document, dict):
@@ -253,7 +239,7 @@ def parse_sweep(document: Any, source: str = "<sweep>") -> SweepSpec:
     try:
         return SweepSpec.model_validate(document)
     except ValidationError as error:
-        raise SweepError(_describe(error, source)) from None
+        raise SweepError(describe_validation_error(error, source)) from None
 
 
 def _read_text(path: Path) -> str:
