@@ -108,17 +108,26 @@ def state_messages(bag: Path) -> list[bytes]:
     return messages_by_topic(bag).get(topics.STATE.name, [])
 
 
-def recorded_states(bag: Path) -> int:
+def recorded_messages(bag: Path, topic: str) -> int:
     try:
-        return BagReader(bag).topic(topics.STATE.name).message_count
+        return BagReader(bag).topic(topic).message_count
     except BagError:
         return 0
 
 
-def wait_for_states(bag: Path, count: int, runner: subprocess.Popen[str]) -> None:
-    """Until the running bag holds ``count`` states (metadata.yaml is rewritten every 2 s while recording)."""
+def recorded_states(bag: Path) -> int:
+    return recorded_messages(bag, topics.STATE.name)
+
+
+def wait_for_messages(bag: Path, topic: str, count: int, runner: subprocess.Popen[str]) -> None:
+    """Until the running bag holds ``count`` messages of ``topic`` (metadata.yaml is rewritten every 2 s)."""
     deadline = time.monotonic() + RUN_TIMEOUT_S
-    while recorded_states(bag) < count:
+    while recorded_messages(bag, topic) < count:
         assert time.monotonic() < deadline, "the run never got going"
         assert runner.poll() is None, f"the run ended early: {runner.communicate()[1]}"
         time.sleep(0.2)
+
+
+def wait_for_states(bag: Path, count: int, runner: subprocess.Popen[str]) -> None:
+    """Until the running bag holds ``count`` states."""
+    wait_for_messages(bag, topics.STATE.name, count, runner)

@@ -28,7 +28,7 @@ from tether_ros.bags.reader import BagReader
 from tether_ros.core.scenario import Event
 from tether_ros.runner.processes import executable
 
-from tests.ros.sim_runs import SCENARIOS, scenario_variant, start_tether, wait_for_states
+from tests.ros.sim_runs import SCENARIOS, scenario_variant, start_tether, wait_for_messages
 
 WAIT_S = 30.0
 TAU_MAX = 25.0e6
@@ -133,7 +133,8 @@ def test_the_spin_to_action_reaches_its_target_within_the_limits_reports_feedbac
     runner = start_tether("sim", str(_paced_spin_scenario(tmp_path)), "-o", str(tmp_path / "bag"),
                           environment=ros_environment)  # fmt: skip
     try:
-        wait_for_states(tmp_path / "bag", 5, runner)  # the first commands are the constant mode's
+        # Paced: states go on without commands, so wait for the constant mode's first commands themselves.
+        wait_for_messages(tmp_path / "bag", topics.COMMAND.name, 3, runner)
         parameters = AsyncParameterClient(node, "controller_node")
         assert parameters.wait_for_services(timeout_sec=WAIT_S)
         (refused,) = _set(node, parameters, bandwidth=-1.0)
