@@ -41,6 +41,9 @@ from tether_ros.runner.protocol import (
     CONTROLLERS,
     DEFAULT_WAIT_TIMEOUT_S,
     EARLY_END_STATUSES,
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
     EXTERNAL_CONTROLLER,
     FOXGLOVE_PREFIX,
     OUTCOME_PREFIX,
@@ -48,9 +51,6 @@ from tether_ros.runner.protocol import (
     subscriber_entries,
 )
 
-EXIT_OK = 0
-EXIT_RUN_FAILED = 1
-EXIT_INTERRUPTED = 130
 POLL_INTERVAL_S = 0.05
 STOP_TIMEOUT_S = 15.0
 """Wall seconds a process gets to exit after SIGINT before it is killed."""
@@ -102,7 +102,7 @@ def _die_with_parent(parent_pid: int) -> Callable[[], None]:
         libc = ctypes.CDLL(None, use_errno=True)
         libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
         if os.getppid() != parent_pid:  # the runner died before the signal was armed
-            os._exit(EXIT_RUN_FAILED)
+            os._exit(EXIT_FAILED)
 
     return set_parent_death_signal
 
@@ -437,4 +437,4 @@ def _failed(culprit: NodeProcess, processes: Sequence[NodeProcess], output: Path
         f"(logs in {log_dir})",
         file=sys.stderr,
     )
-    return EXIT_RUN_FAILED
+    return EXIT_FAILED
