@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 from tether_ros.bags.errors import BagError
 from tether_ros.bags.topics import STATE
+from tether_ros.cli.arguments import comma_list
 from tether_ros.cli.errors import UsageError
 
 # Each verb imports the bag modules it uses: plots need matplotlib, export, compare and summary
@@ -199,10 +200,6 @@ def _add(
     return parser
 
 
-def _comma_list(text: str) -> list[str]:
-    return [item.strip() for item in text.split(",") if item.strip()]
-
-
 class _Deferred:
     """Text worked out only when it is printed: argparse fills an argument's `%(name)s` help
     placeholders from the attributes of its action, with str()."""
@@ -238,16 +235,16 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser = _add(verbs, "export", export, "one CSV (and Parquet) file per topic")
     parser.add_argument("bag", type=Path, help="bag directory")
     parser.add_argument("out_dir", type=Path, help="output directory (created if missing)")
-    parser.add_argument("--topics", type=_comma_list, help="comma-separated topics (default: all)")
+    parser.add_argument("--topics", type=comma_list, help="comma-separated topics (default: all)")
     action = parser.add_argument(
-        "--formats", type=_comma_list, help="comma-separated, of %(format_names)s (default: all available)"
+        "--formats", type=comma_list, help="comma-separated, of %(format_names)s (default: all available)"
     )
     action.format_names = _Deferred(_export_formats)  # type: ignore[attr-defined]
 
     parser = _add(verbs, "plot", plot, "the standard figures as PNG files")
     parser.add_argument("bag", type=Path, help="bag directory")
     parser.add_argument("out_dir", type=Path, help="output directory (created if missing)")
-    action = parser.add_argument("--figures", type=_comma_list, help="comma-separated, of %(figure_names)s")
+    action = parser.add_argument("--figures", type=comma_list, help="comma-separated, of %(figure_names)s")
     action.figure_names = _Deferred(_figure_names)  # type: ignore[attr-defined]
     parser.add_argument(
         "--zero-panels",
@@ -260,7 +257,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("bag_b", type=Path, help="second bag directory")
     parser.add_argument("--topic", default=STATE, help=f"topic to compare (default: {STATE})")
     parser.add_argument(
-        "--fields", type=_comma_list, help="comma-separated dotted field names (default: every numeric field)"
+        "--fields", type=comma_list, help="comma-separated dotted field names (default: every numeric field)"
     )
     parser.add_argument("--atol", type=float, default=0.0, help="absolute tolerance (default: 0)")
     parser.add_argument("--rtol", type=float, default=0.0, help="relative tolerance (default: 0)")

@@ -7,13 +7,9 @@ import sys
 from pathlib import Path
 
 from tether_ros.bags.errors import BagError
+from tether_ros.cli.arguments import comma_list
 from tether_ros.cli.errors import UsageError
 from tether_ros.runner.protocol import FOXGLOVE_DEFAULT_PORT, port_number
-
-
-def _comma_list(text: str) -> list[str]:
-    return [item.strip() for item in text.split(",") if item.strip()]
-
 
 MAX_SECONDS = 1e12
 """Largest time, rate or timeout the player takes (its parameters' range): about 31,700 years."""
@@ -113,12 +109,12 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         metavar="SECONDS",
         help="stop this many seconds into the bag, 0 for at its end (default: %(default)s)",
     )
-    parser.add_argument("--topics", type=_comma_list, help="comma-separated topics to play (default: all)")
+    parser.add_argument("--topics", type=comma_list, help="comma-separated topics to play (default: all)")
     parser.add_argument("--loop", action="store_true", help="play again from --start when the end is reached")
     parser.add_argument("--no-clock", action="store_true", help="do not publish /clock when the bag has none")
     parser.add_argument(
         "--wait-for",
-        type=_comma_list,
+        type=comma_list,
         metavar="TOPICS",
         help="before playing, wait for a subscriber on each of these comma-separated topics (default: none)",
     )

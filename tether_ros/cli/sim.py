@@ -19,12 +19,16 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from tether_ros.bags.errors import BagError
+from tether_ros.cli.arguments import comma_list
 from tether_ros.cli.errors import UsageError
 from tether_ros.core.errors import CoreError
 from tether_ros.runner.progress import Progress
 from tether_ros.runner.protocol import (
     CONTROLLERS,
     DEFAULT_WAIT_TIMEOUT_S,
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
     EXTERNAL_CONTROLLER,
     FOXGLOVE_DEFAULT_PORT,
     port_number,
@@ -36,9 +40,6 @@ if TYPE_CHECKING:
     from tether_ros.core.scenario import Scenario
     from tether_ros.runner.headless import RunSummary
 
-EXIT_OK = 0
-EXIT_RUN_FAILED = 1
-EXIT_INTERRUPTED = 130
 
 
 def _load(path: Path) -> Scenario:
@@ -71,7 +72,7 @@ def _report(summary: RunSummary) -> int:
         return EXIT_INTERRUPTED
     if summary.status is not RunStatus.COMPLETED:
         print(f"tether sim: the run ended early: {summary.stop_reason or summary.status.value}", file=sys.stderr)
-        return EXIT_RUN_FAILED
+        return EXIT_FAILED
     return EXIT_OK
 
 
@@ -184,10 +185,6 @@ def _wait_for_topics(args: argparse.Namespace) -> tuple[str, ...]:
     return wanted
 
 
-def _comma_list(text: str) -> list[str]:
-    return [item.strip() for item in text.split(",") if item.strip()]
-
-
 def _non_negative(text: str) -> float:
     value = float(text)
     if not 0.0 <= value < float("inf"):
@@ -211,7 +208,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("--quiet", "-q", action="store_true", help="no progress line, no start-up lines")
     parser.add_argument(
         "--wait-for",
-        type=_comma_list,
+        type=comma_list,
         action="append",
         default=[],
         metavar="TOPIC[,TOPIC]",
