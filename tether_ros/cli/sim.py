@@ -220,8 +220,8 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         type=_non_negative,
         default=DEFAULT_WAIT_TIMEOUT_S,
         metavar="S",
-        help="wall seconds the nodes wait for subscribers, event requests and commands before giving up "
-        "(0: no limit; default: %(default)s)",
+        help="wall seconds with no new subscriber, scheduled event request or command after which the nodes "
+        "give up (0: no limit; default: %(default)s)",
     )
     parser.add_argument(
         "--controller",
