@@ -52,7 +52,7 @@ from tether_ros.core.state import Controls
 from tether_ros.nodes import health
 from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
-from tether_ros.nodes.graph import foreign_publishers
+from tether_ros.nodes.graph import UNNAMED, foreign_publishers
 from tether_ros.runner import outbox
 from tether_ros.runner.protocol import (
     DEFAULT_WAIT_TIMEOUT_S,
@@ -138,6 +138,7 @@ class DynamicsNode(Node):
         created = time.monotonic()
         self.last_wait_report = self.last_step_wall = self.waiting_since = created
         self.last_missing: list[str] = []
+        self.unnamed_seen = False
         try:
             # Events come from capture_event_node as requests, not from the scenario file.
             self.run = Run(build_run(scenario), schedule_scenario_events=False)
@@ -254,6 +255,11 @@ class DynamicsNode(Node):
     def refuse_foreign_publishers(self) -> bool:
         """Stop (and return True) if a topic of this run has a publisher that is not of this run."""
         found = foreign_publishers(self, self.publishers_by_topic, (topics.COMMAND.name, topics.EVENT_REQUESTS.name))
+        if found and UNNAMED in found and not self.unnamed_seen:
+            # An endpoint is discovered before its node's name: hold everything one watch period, so that the
+            # stop names the intruder (the next check stops the run, named or not).
+            self.unnamed_seen = True
+            return True
         if found:
             domain = os.environ.get("ROS_DOMAIN_ID", "0")
             stop_node(

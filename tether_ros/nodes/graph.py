@@ -11,10 +11,15 @@ from collections.abc import Iterable
 
 from rclpy.node import Node
 
+UNNAMED = "a node not yet named in the graph"
+_UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
+"""What rmw gives as the name of an endpoint whose node's description has not arrived yet."""
+
 
 def _publisher_names(node: Node, topic: str) -> str:
     names = [
-        f"{info.node_namespace.rstrip('/')}/{info.node_name}" for info in node.get_publishers_info_by_topic(topic)
+        UNNAMED if info.node_name == _UNKNOWN_NODE else f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+        for info in node.get_publishers_info_by_topic(topic)
     ]
     return ", ".join(sorted(names)) or "?"
 
