@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import signal
 import subprocess
 from pathlib import Path
 
@@ -17,8 +18,9 @@ from tests.ros.sim_runs import short_scenario, state_messages, tether
 EXAMPLE_NODE = "examples/pd_spin_controller/pd_spin_controller/node.py"
 
 
-def _stop(peer: subprocess.Popen[str]) -> str:
-    peer.terminate()
+def _stop(peer: subprocess.Popen[str], signal_number: int = signal.SIGTERM) -> str:
+    """The peer's stderr once ``signal_number`` has stopped it (killed if it does not stop)."""
+    peer.send_signal(signal_number)
     try:
         return peer.communicate(timeout=10)[1]
     except subprocess.TimeoutExpired:
@@ -88,8 +90,9 @@ def test_the_example_pd_controller_reaches_its_target_spin_rate_in_the_loop(
             environment=ros_environment,
         )  # fmt: skip
     finally:
-        peer_log = _stop(peer)
+        peer_log = _stop(peer, signal.SIGINT)  # Ctrl-C, as a user stops it
     assert result.returncode == 0, result.stderr + peer_log
+    assert (peer.returncode, peer_log) == (0, ""), peer_log  # no traceback
     spin_rate = read_topic(tmp_path / "bag", topics.STATE.name).column("spin_rate")
     assert spin_rate[0] == pytest.approx(0.00111, rel=0.01)
     assert max(abs(rate - target) for rate in spin_rate[-20:]) < 0.02 * target

@@ -9,11 +9,13 @@ subscriber (a command sent before discovery would be lost).
 
 from __future__ import annotations
 
+import signal
 import sys
 
 import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from tether_msgs.msg import PayloadEventReport, TetherCommand, TetherState
 
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
@@ -66,7 +68,11 @@ class PdSpinController(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    rclpy.init(args=args)
+    # Ctrl-C and SIGTERM as Python's KeyboardInterrupt, not rclpy's handlers: theirs shut the context down
+    # under a running spin, which can then fail with an RCLError traceback instead of ending.
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    for number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(number, signal.default_int_handler)
     node = PdSpinController()
     try:
         rclpy.spin(node)
