@@ -151,6 +151,9 @@ def test_the_spin_to_action_reaches_its_target_within_the_limits_reports_feedbac
 
         spin_to = ActionClient(node, SpinTo, "/controller_node/spin_to")
         assert spin_to.wait_for_server(timeout_sec=WAIT_S)
+        for unreachable in (SpinTo.Goal(target_kind=7, target=0.0013), SpinTo.Goal(target=math.nan),
+                            SpinTo.Goal(target=0.0, tolerance=0.0)):  # fmt: skip
+            assert not _done(node, spin_to.send_goal_async(unreachable)).accepted
         feedback: list[SpinTo.Feedback] = []
         goal = SpinTo.Goal(target_kind=SpinTo.Goal.TARGET_SPIN_RATE, target=0.0013, tolerance=2e-5)
         handle = _done(node, spin_to.send_goal_async(goal, lambda message: feedback.append(message.feedback)))
@@ -160,8 +163,12 @@ def test_the_spin_to_action_reaches_its_target_within_the_limits_reports_feedbac
         assert result.time_reached.sec > 0
         assert result.work_done > 0.0
         assert len(feedback) > 3
-        assert max(abs(message.motor_torque) for message in feedback) <= TAU_MAX
-        assert any(math.isfinite(message.time_left) for message in feedback)
+        # Within the limits: the loop asks for more than tau_max at first, and gets tau_max.
+        assert max(abs(message.motor_torque) for message in feedback) == pytest.approx(TAU_MAX, rel=1e-12)
+        estimates = [message.time_left for message in feedback if math.isfinite(message.time_left)]
+        assert estimates
+        assert min(estimates) > 0.0
+        assert [message.spin_rate for message in feedback] == sorted(message.spin_rate for message in feedback)
 
         (accepted,) = _set(node, parameters, modes=["constant"])
         assert accepted.successful

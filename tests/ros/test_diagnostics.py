@@ -2,15 +2,26 @@
 
 from __future__ import annotations
 
+import math
 import os
 import signal
+from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import pytest
+import rclpy
+from rclpy.node import Node
+from rclpy.parameter import Parameter
 
+from tether_ros import topics
+from tether_ros.bags.analysis import read_topic
 from tether_ros.bags.reader import BagReader
+from tether_ros.core.constants import NANOSECONDS_PER_SECOND
+from tether_ros.core.model import ActuatorLimits
 from tether_ros.nodes import health
+from tether_ros.nodes.common import NodeConfigurationError
 
 from tests.ros.sim_runs import (
     RUN_TIMEOUT_S,
@@ -21,19 +32,47 @@ from tests.ros.sim_runs import (
     tether,
     wait_for_states,
 )
-from tests.ros.test_sim_endings import end_stop_scenario
 
 WARN, ERROR = 1, 2
+Z_MAX_M = 115.0
+
+
+@dataclass(frozen=True)
+class Reported:
+    """One status of a recorded /diagnostics array."""
+
+    stamp_ns: int
+    name: str
+    level: int
+    message: str
+    values: dict[str, str]
+
+
+def _reported(bag: Path) -> list[Reported]:
+    """Every status on /diagnostics, in order, with its array's stamp."""
+    found = []
+    for _, message in BagReader(bag).decoded_messages("/diagnostics"):
+        stamp_ns = message.header.stamp.sec * NANOSECONDS_PER_SECOND + message.header.stamp.nanosec
+        for status in message.status:
+            level = status.level if isinstance(status.level, int) else int.from_bytes(status.level, "little")
+            values = {value.key: value.value for value in status.values}
+            found.append(Reported(stamp_ns, status.name, level, status.message, values))
+    return found
 
 
 def _statuses(bag: Path) -> list[tuple[str, int, str]]:
     """(name, level, message) of every status on /diagnostics, in order."""
-    found = []
-    for _, message in BagReader(bag).decoded_messages("/diagnostics"):
-        for status in message.status:
-            level = status.level if isinstance(status.level, int) else int.from_bytes(status.level, "little")
-            found.append((status.name, level, status.message))
-    return found
+    return [(status.name, status.level, status.message) for status in _reported(bag)]
+
+
+def _states_by_stamp(bag: Path) -> dict[int, dict[str, float]]:
+    """Each /tether/state's z and root stresses by its stamp (ns)."""
+    table = read_topic(bag, topics.STATE.name)
+    columns = {name: table.column(name) for name in ("z", "end1_root_stress", "end2_root_stress")}
+    return {
+        int(stamp): {name: float(column[index]) for name, column in columns.items()}
+        for index, stamp in enumerate(table.stamp_ns)
+    }
 
 
 def _health_array() -> bytes:
@@ -75,6 +114,62 @@ def test_a_level_that_is_not_a_check_level_is_refused_naming_it() -> None:
         health.status("dynamics_node", "end_stop", 3, "stale")
 
 
+def test_a_command_s_use_of_each_finite_limit_is_its_torque_power_and_force_over_the_limit() -> None:
+    limits = ActuatorLimits(tau_max=2.0e6, power_max=3.0e3, force_max=100.0)
+    uses = health.saturation_uses(-1.5e6, 100.0, 2.0e-3, limits)
+    assert uses == pytest.approx({"torque": 0.75, "power": 1.0, "force": 1.0}, rel=1e-12)
+    power = health.ratio_status("controller_node", "power", health.THRESHOLDS["power"], uses["power"], "power")
+    assert power["level"] == WARN
+    assert health.saturation_uses(5.0e6, 0.0, 1.0, ActuatorLimits()) == {}  # unlimited: nothing to saturate
+
+
+def test_the_energy_balance_residual_is_relative_to_the_first_state_and_starts_again_after_an_event() -> None:
+    balance = health.EnergyBalance()
+    assert balance.residual(1.0e9, 0.0, 0.0, 0) == 0.0
+    assert balance.residual(1.0e9 + 3.0e3, 1.0e3, 0.0, 0) == pytest.approx(2.0e-6, rel=1e-9)  # 2 kJ unexplained
+    assert balance.residual(4.0e8, 1.0e3, 0.0, 1) == 0.0  # a capture: a new balance
+    assert balance.residual(4.0e8 + 5.0e5, 1.0e3, 5.0e5, 1) == pytest.approx(0.0, abs=1e-15)
+    level = health.THRESHOLDS["energy_balance"].level
+    assert [level(value) for value in (5.0e-7, 2.0e-6, 2.0e-3, math.nan)] == [0, WARN, ERROR, WARN]
+
+
+@pytest.fixture
+def probe(ros_domain_id: int) -> Iterator[Any]:
+    """A factory of in-process rclpy nodes with parameter overrides (no other process involved)."""
+    del ros_domain_id
+    rclpy.init()
+    nodes: list[Node] = []
+
+    def make(**overrides: float) -> Node:
+        node = Node("probe", parameter_overrides=[Parameter(name, value=value) for name, value in overrides.items()])
+        nodes.append(node)
+        return node
+
+    try:
+        yield make
+    finally:
+        for node in nodes:
+            node.destroy_node()
+        rclpy.shutdown()
+
+
+def test_thresholds_are_parameters_and_a_pair_whose_error_comes_before_its_warning_is_refused(probe: Any) -> None:
+    every, thresholds = health.declare_thresholds(
+        probe(**{"diagnostics.every": 3, "diagnostics.torque.warn": 0.5, "diagnostics.torque.error": 0.9}),
+        ("torque", "stall"),
+    )
+    assert every == 3
+    assert (thresholds["torque"].warn, thresholds["torque"].error) == (0.5, 0.9)
+    assert [thresholds["torque"].level(use) for use in (0.4, 0.6, 0.95)] == [0, WARN, ERROR]
+    assert (thresholds["stall"].warn, thresholds["stall"].error) == (5.0, 30.0)  # the defaults
+    with pytest.raises(
+        NodeConfigurationError, match=r"'diagnostics.end_stop.warn' \(0.9\) and 'diagnostics.end_stop.error' \(0.5\)"
+    ):
+        health.declare_thresholds(
+            probe(**{"diagnostics.end_stop.warn": 0.9, "diagnostics.end_stop.error": 0.5}), ("end_stop",)
+        )
+
+
 def test_a_saturated_torque_is_a_warning_and_the_summary_lists_it(
     tmp_path: Path, ros_environment: dict[str, str]
 ) -> None:
@@ -101,14 +196,28 @@ def test_a_saturated_torque_is_a_warning_and_the_summary_lists_it(
 def test_an_end_stop_is_an_error_on_diagnostics_before_the_run_ends(
     tmp_path: Path, ros_environment: dict[str, str]
 ) -> None:
-    result = tether(
-        "sim", str(end_stop_scenario(tmp_path)), "-o", str(tmp_path / "bag"), "-q", environment=ros_environment
-    )
+    def near_stop(document: dict[str, Any]) -> None:
+        # S6 pushed at F_max (tests.ros.test_sim_endings's end stop, nearer): z = 101 m at step 10, a WARN,
+        # and the stop in step 11.
+        document.update(duration=300.0, events=[])
+        document["controller"]["axial_force"] = 6250.0
+        del document["controller"]["on_event"]
+        document["actuators"]["z_max"] = Z_MAX_M
+
+    scenario = scenario_variant(tmp_path, "s6_loss_circular_50", "near_stop.yaml", near_stop)
+    result = tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "-q", environment=ros_environment)
     assert result.returncode == 1
     statuses = _statuses(tmp_path / "bag")
     name, level, message = statuses[-1]
     assert (name, level) == ("dynamics_node: end_stop", ERROR)
     assert "the facility reached the axial end stop" in message
+    states = _states_by_stamp(tmp_path / "bag")
+    margins = [(s.level, float(s.values["value"]), abs(states[s.stamp_ns]["z"]) / Z_MAX_M)
+               for s in _reported(tmp_path / "bag")[:-1] if s.name == "dynamics_node: end_stop"]  # fmt: skip
+    assert [level for level, _, _ in margins] == [0, WARN]  # steps 0 and 10
+    for _, reported, expected in margins:
+        assert reported == pytest.approx(expected, rel=1e-5, abs=1e-12)
+    assert margins[1][2] > health.THRESHOLDS["end_stop"].warn
     assert any(name == "controller_node: force" and level == WARN for name, level, _ in statuses)
     summary = tether("bag", "summary", str(tmp_path / "bag"), environment=ros_environment)
     assert "ERROR dynamics_node: end_stop: 1 times" in summary.stdout
@@ -130,3 +239,20 @@ def test_a_stalled_lockstep_is_a_warning_then_an_error_when_the_dynamics_node_gi
     assert stall[0][1].startswith("WARN: wall s without a command for step")
     assert stall[-1][0] == ERROR
     assert "is the controller running?" in stall[-1][1]
+
+
+def test_the_root_stress_check_is_the_largest_root_stress_of_the_state_over_the_strength(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    scenario = short_scenario(tmp_path, "s7_capture_ideal", duration_s=100.0)  # tapered, strength 7 GPa
+    result = tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "-q", environment=ros_environment)
+    assert result.returncode == 0, result.stderr
+    states = _states_by_stamp(tmp_path / "bag")
+    stress = [s for s in _reported(tmp_path / "bag") if s.name == "dynamics_node: root_stress"]
+    assert len(stress) == 3  # steps 0, 10 and 20
+    for status in stress:
+        state = states[status.stamp_ns]
+        expected = max(state["end1_root_stress"], state["end2_root_stress"]) / 7.0e9
+        assert float(status.values["value"]) == pytest.approx(expected, rel=1e-5)
+        assert status.level == health.THRESHOLDS["root_stress"].level(expected)
+    assert float(stress[-1].values["value"]) > 0.1  # the captured payloads load the roots

@@ -277,6 +277,9 @@ class ControllerNode(Node):
             problem = f"target_kind {goal.target_kind} is none of {sorted(SPIN_TO_TARGETS)}"
         elif not (math.isfinite(goal.target) and math.isfinite(goal.tolerance) and goal.tolerance >= 0.0):
             problem = f"target {goal.target} and tolerance {goal.tolerance} must be finite, the tolerance >= 0"
+        elif goal.target == 0.0 and goal.tolerance == 0.0:
+            # Tolerance 0 means 1 % of |target|: for a target of 0, a value no state ever reaches exactly.
+            problem = "a target of 0 needs a tolerance > 0"
         elif self.spin_goal is not None:
             problem = "another SpinTo goal is running (cancel it first)"
         if problem:
@@ -380,16 +383,12 @@ class ControllerNode(Node):
 
     def saturation(self, inputs: ControlInputs, command: Command) -> list[health.Status]:
         """How much of each finite actuator limit the command uses."""
-        limits = self.controller.config.limits
-        uses = {
-            "torque": health.limit_use(command.motor_torque, limits.tau_max),
-            "power": health.limit_use(command.motor_torque * inputs.motor_rate, limits.power_max),
-            "force": health.limit_use(command.axial_force, limits.force_max),
-        }
+        uses = health.saturation_uses(
+            command.motor_torque, command.axial_force, inputs.motor_rate, self.controller.config.limits
+        )
         return [
             health.ratio_status(NODE_NAME, name, self.thresholds[name], use, f"{name} / its limit")
             for name, use in uses.items()
-            if use is not None
         ]
 
 

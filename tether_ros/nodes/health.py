@@ -25,7 +25,8 @@ from rclpy.publisher import Publisher
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from tether_ros import cdr, convert
-from tether_ros.nodes.common import declare
+from tether_ros.core.model import ActuatorLimits
+from tether_ros.nodes.common import NodeConfigurationError, declare
 
 DIAGNOSTICS_TOPIC = "/diagnostics"
 DIAGNOSTICS_TYPE = "diagnostic_msgs/msg/DiagnosticArray"
@@ -67,7 +68,11 @@ THRESHOLDS = {
 
 
 def declare_thresholds(node: Node, checks: Iterable[str]) -> tuple[int, dict[str, Threshold]]:
-    """Declare ``diagnostics.every`` and each check's thresholds on ``node``; their values."""
+    """Declare ``diagnostics.every`` and each check's thresholds on ``node``; their values.
+
+    Refused (NodeConfigurationError naming both): a pair that is not ``0 <= warn <= error`` (NaN included),
+    whose ERROR would come before its WARN.
+    """
     every = declare(node, "diagnostics.every", DEFAULT_EVERY, "steps between /diagnostics arrays", minimum=1)
     found = {}
     for name in checks:
@@ -76,6 +81,11 @@ def declare_thresholds(node: Node, checks: Iterable[str]) -> tuple[int, dict[str
             declare(node, f"diagnostics.{name}.{level}", value, f"{level.upper()} at {default.description} >= this")
             for level, value in (("warn", default.warn), ("error", default.error))
         )
+        if not 0.0 <= warn <= error:
+            raise NodeConfigurationError(
+                f"parameters 'diagnostics.{name}.warn' ({warn:g}) and 'diagnostics.{name}.error' ({error:g}): "
+                f"need 0 <= warn <= error"
+            )
         found[name] = Threshold(warn, error, default.description)
     return every, found
 
@@ -122,6 +132,18 @@ def limit_use(value: float, limit: float | None) -> float | None:
     if limit is None or not math.isfinite(limit) or limit <= 0.0:
         return None
     return abs(value) / limit
+
+
+def saturation_uses(
+    motor_torque: float, axial_force: float, motor_rate: float, limits: ActuatorLimits
+) -> dict[str, float]:
+    """How much of each finite actuator limit a command uses (torque, power at ``motor_rate``, force)."""
+    uses = {
+        "torque": limit_use(motor_torque, limits.tau_max),
+        "power": limit_use(motor_torque * motor_rate, limits.power_max),
+        "force": limit_use(axial_force, limits.force_max),
+    }
+    return {name: use for name, use in uses.items() if use is not None}
 
 
 @dataclass
