@@ -14,7 +14,7 @@ from typing import Any
 
 import pytest
 
-from tether_ros import topics
+from tether_ros import cdr, topics
 from tether_ros.bags.reader import BagReader
 from tether_ros.bags.types import deserialize
 from tether_ros.nodes.foxglove_bridge import SERVED_TOPICS
@@ -170,6 +170,16 @@ def test_the_layout_shows_topics_the_live_view_serves() -> None:
     assert {"/tether/state.spin_rate", "/tether/state.com_offset", "/tether/state.end1_root_load"} <= set(paths)
     for name in named:
         assert name.split(".")[0] in served, name
+    types = {name: type_name for name, type_name, _ in SERVED_TOPICS}
+    for path in paths:  # a plotted field is a field of its topic's message
+        topic, _, field = path.partition(".")
+        assert field in cdr.codec(types[topic]).paths, path
+    assert layout["configById"]["3D!tether"]["followTf"] == "facility"  # a frame the live view sends
+
+    def placed(node: Any) -> list[str]:
+        return [node] if isinstance(node, str) else [*placed(node["first"]), *placed(node["second"])]
+
+    assert sorted(placed(layout["layout"])) == sorted(panels)  # every panel is on screen, none twice
 
 
 def test_tether_play_serves_a_bag_to_foxglove(tmp_path: Path, ros_environment: dict[str, str]) -> None:
