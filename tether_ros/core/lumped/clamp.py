@@ -8,7 +8,7 @@ points, the segment the other.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from tether_ros.core.lumped.chain import Chain
 from tether_ros.core.tether import FloatArray
@@ -18,11 +18,16 @@ Pair = FloatArray | tuple[float, float]
 
 CLAMP_CORE = 0.1
 """Of a segment's rest length: the radius ``r0`` inside which a root clamp lets go (see :func:`clamp`)."""
+CLAMP_GAIN = 1.0 + CLAMP_CORE**2
+"""G of the hold ``g(r) = G r^2 / (r^2 + r0^2)``: it makes ``g(L0) = 1``."""
 
 
-@dataclass(frozen=True)
-class Clamp:
-    """One root clamp at one instant: its deflection, its hold and the forces it puts on its node and rotor."""
+class Clamp(NamedTuple):
+    """One root clamp at one instant: its deflection, its hold and the forces it puts on its node and rotor.
+
+    A named tuple, not a frozen dataclass: the right-hand side builds two per evaluation, and the dataclass's
+    construction (a guarded ``__setattr__`` per field) cost about as much as the clamp's arithmetic.
+    """
 
     deflection: float
     """rad, delta: the root segment's angle from its rotor direction (+e(rotor) for end 1, -e(rotor) for end 2)."""
@@ -41,9 +46,9 @@ class Clamp:
 
 
 def clamp_hold(chain: Chain, radius_squared: float) -> tuple[float, float]:
-    """g(r) = G r^2 / (r^2 + r0^2), G = 1 + CLAMP_CORE^2 (so g(L0) = 1), and ``s = r^2 + r0^2`` [m^2]."""
+    """g(r) = G r^2 / (r^2 + r0^2), G = CLAMP_GAIN (so g(L0) = 1), and ``s = r^2 + r0^2`` [m^2]."""
     total = radius_squared + (CLAMP_CORE * chain.rest_length) ** 2
-    return (1.0 + CLAMP_CORE**2) * radius_squared / total, total
+    return CLAMP_GAIN * radius_squared / total, total
 
 
 def clamp(
@@ -68,10 +73,9 @@ def clamp(
     hold, total = clamp_hold(chain, radius_squared)
     ungated = k_root * deflection + c_root * rate
     # -d/dx of k delta^2 g / 2 and -d/dv of c g delta'^2 / 2: along perp(x) (g grad delta = G perp(x) / s) and
-    # along x (grad g = 2 G r0^2 x / s^2), G = 1 + CLAMP_CORE^2.
-    gain = 1.0 + CLAMP_CORE**2
-    across = -ungated * gain / total
-    radial = -k_root * deflection**2 * gain * (total - radius_squared) / total**2
+    # along x (grad g = 2 G r0^2 x / s^2), G = CLAMP_GAIN.
+    across = -ungated * CLAMP_GAIN / total
+    radial = -k_root * deflection**2 * CLAMP_GAIN * (total - radius_squared) / total**2
     force = (across * -y + radial * x, across * x + radial * y)
     return Clamp(
         deflection=deflection, rate=rate, hold=hold, moment=ungated * hold, force=force,
