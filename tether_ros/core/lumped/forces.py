@@ -57,8 +57,11 @@ def tension_law(chain: Chain, lengths: FloatArray, length_rates: FloatArray) -> 
     """
     stretch = lengths - chain.rest_length
     taut = stretch > 0.0
-    elastic = np.where(taut, chain.segment_stiffness * stretch, 0.0)
-    tensions = np.where(taut, np.maximum(elastic + chain.segment_damping * length_rates, 0.0), 0.0)
+    # Without np.where (slow on a few tens of elements), the same bits: EA / L0 > 0, so the product is
+    # <= 0 exactly where the stretch is, and a tension >= 0 times 0 or 1 is itself or +0.
+    elastic = np.maximum(chain.segment_stiffness * stretch, 0.0)
+    tensions = np.maximum(elastic + chain.segment_damping * length_rates, 0.0)
+    tensions *= taut
     return elastic, tensions
 
 
@@ -91,6 +94,7 @@ class LumpedEquations:
         self._count = chain.point_count
         self._facility = chain.facility_index
         self._inverse_masses = 1.0 / chain.point_masses
+        self._inverse_facility_mass = float(self._inverse_masses[chain.facility_index])
         self._gravity_share = chain.own_facility_mass / float(chain.point_masses[chain.facility_index])
         self._mu = chain.mu
         self._positions = layout.position_slice
@@ -105,6 +109,8 @@ class LumpedEquations:
         self._dissipated = layout.index("dissipated_energy")
         self._tip = chain.tip_indices[1]
         self._smallest_chord_squared = (CHORD_FLOOR * chain.rest_length) ** 2
+        self._clamped = ((1.0, self._facility + 1), (-1.0, self._facility - 1))
+        """(side, root node) of each clamp: end 1's, then end 2's."""
         outrigger = chain.outrigger
         self._rigger = (
             None if outrigger is None else (chain.mu * outrigger.masses, outrigger.offsets, outrigger.inertia)
@@ -112,11 +118,13 @@ class LumpedEquations:
 
     def __call__(self, time: float, y: FloatArray) -> FloatArray:
         # Points as complex numbers x + i y (a view of the vector's (x, y) pairs): half the numpy calls of
-        # (n, 2) arrays, whose cost per call, not per element, is what a chain of tens of points pays.
+        # (n, 2) arrays, whose cost per call, not per element, is what a chain of tens of points pays. For the
+        # same reason the scalars (clamps, rotor, integrals) are Python floats, not numpy scalars.
         chain, facility = self.chain, self._facility
         points = y[self._positions].view(np.complex128)
         rates_all = y[self._velocities].view(np.complex128)
         facility_position = complex(points[facility])
+        facility_velocity = complex(rates_all[facility])
         offsets = points.copy()
         offsets[facility] = 0.0
         offset_rates = rates_all.copy()
@@ -135,31 +143,35 @@ class LumpedEquations:
         rotor = (math.cos(rotor_angle), math.sin(rotor_angle))
         clamp_moment = 0.0
         clamp_dissipation = 0.0
-        for side, node in ((1.0, facility + 1), (-1.0, facility - 1)):
+        facility_force = complex(forces[facility])
+        for side, node in self._clamped:
             root, root_rate = complex(offsets[node]), complex(offset_rates[node])
             held = clamp(chain, side, (root.real, root.imag), (root_rate.real, root_rate.imag), rotor, rotor_rate)
             couple = complex(*held.force)
             forces[node] += couple
-            forces[facility] -= couple
+            facility_force -= couple
             clamp_moment += held.moment
             clamp_dissipation += held.dissipation
+        forces[facility] = facility_force
 
         absolute = offsets + facility_position
         radius = np.abs(absolute)
         gravity = -self._mu / (radius * radius * radius) * absolute
         if self._rigger is not None:
             gravity[facility] *= self._gravity_share
-        accelerations = gravity + forces * self._inverse_masses
+        accelerations = forces
+        accelerations *= self._inverse_masses
+        accelerations += gravity
 
-        facility_velocity = complex(rates_all[facility])
         radius_sq = facility_position.real**2 + facility_position.imag**2
         theta_rate = (facility_velocity * facility_position.conjugate()).imag / radius_sq
         reaction = chain.reaction
         torque = self.torque
-        inverse_facility = float(self._inverse_masses[facility])
+        inverse_facility = self._inverse_facility_mass
+        facility_acceleration = complex(accelerations[facility])
         if reaction is MotorReaction.LVLH:
             # -tau about Earth's centre: a force -tau / R along the facility's transverse direction e_theta.
-            accelerations[facility] += -torque / radius_sq * inverse_facility * 1j * facility_position
+            facility_acceleration += -torque / radius_sq * inverse_facility * 1j * facility_position
         outrigger_rate = 0.0
         outrigger_accel = 0.0
         if self._rigger is not None:
@@ -170,17 +182,16 @@ class LumpedEquations:
             rigger_points = facility_position + arm * along
             rigger_radius = np.abs(rigger_points)
             pulls = -mu_masses / (rigger_radius * rigger_radius * rigger_radius) * rigger_points
-            accelerations[facility] += complex(pulls.sum()) * inverse_facility
+            facility_acceleration += complex(pulls.sum()) * inverse_facility
             gravity_torque = float(arm @ (pulls * along.conjugate()).imag)
             outrigger_accel = (gravity_torque - torque) / inertia
-
-        relative = accelerations - accelerations[facility]
-        relative[facility] = accelerations[facility]
 
         derivative = np.empty_like(y)
         coordinates = self._coordinate_count
         derivative[:coordinates] = y[coordinates : 2 * coordinates]
-        derivative[self._velocities] = relative.view(np.float64)
+        relative = derivative[self._velocities].view(np.complex128)
+        np.subtract(accelerations, facility_acceleration, out=relative)
+        relative[facility] = facility_acceleration
         derivative[self._rotor_rate] = (torque + clamp_moment) / chain.rotor_inertia
         if self._rigger is not None:
             derivative[self._rotor_rate + 1] = outrigger_accel
