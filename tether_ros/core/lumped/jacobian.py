@@ -16,13 +16,14 @@ and each evaluation only computes the entries' values and sums them into the com
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import numpy as np
 import scipy.sparse
 from numpy.typing import NDArray
 
 from tether_ros.core.lumped.chain import Chain
-from tether_ros.core.lumped.clamp import CLAMP_CORE, clamp, clamp_hold
+from tether_ros.core.lumped.clamp import CLAMP_GAIN, clamp, clamp_hold
 from tether_ros.core.lumped.forces import segments
 from tether_ros.core.lumped.layout import LumpedLayout
 from tether_ros.core.model import MotorReaction
@@ -38,7 +39,15 @@ beats SuperLU's (BDF on S4 over 2 h: 1,399x real time against 1,084x); at N = 20
 (335) the sparse one is twice as fast for BDF and five times for Radau."""
 QUARTER_TURN = np.array([[0.0, -1.0], [1.0, 0.0]])
 """Turns a vector +90 degrees: ``perp(x) = QUARTER_TURN @ x``."""
+IDENTITY = np.eye(2)
 PAIR = np.arange(2)
+ZERO_PAIR = np.zeros(2)
+BY_ROTOR_ANGLE = np.array([-1.0, 0.0])
+"""d delta / d (rotor angle, rotor rate)."""
+BY_ROTOR_RATE = np.array([0.0, -1.0])
+"""d delta' / d (rotor angle, rotor rate)."""
+for _constant in (QUARTER_TURN, IDENTITY, PAIR, ZERO_PAIR, BY_ROTOR_ANGLE, BY_ROTOR_RATE):
+    _constant.flags.writeable = False
 
 
 def _tidal(mu: float, positions: FloatArray) -> FloatArray:
@@ -46,7 +55,7 @@ def _tidal(mu: float, positions: FloatArray) -> FloatArray:
     radius_squared = positions[:, 0] ** 2 + positions[:, 1] ** 2
     inverse_cube = 1.0 / (radius_squared * np.sqrt(radius_squared))
     outer = positions[:, :, None] * positions[:, None, :]
-    tensor = 3.0 * outer / radius_squared[:, None, None] - np.eye(2)
+    tensor = 3.0 * outer / radius_squared[:, None, None] - IDENTITY
     result: FloatArray = mu * inverse_cube[:, None, None] * tensor
     return result
 
@@ -85,14 +94,22 @@ class LumpedJacobian:
         # Segments: point p takes sign_p f, f = T u of segment s; d f / d (x_second - x_first) = K, C for rates.
         first = np.arange(count - 1)
         second = first + 1
-        self._segment_terms = []
+        segment_terms: dict[bool, tuple[list[IndexArray], list[FloatArray]]] = {True: ([], []), False: ([], [])}
         for column_offset in (0, velocity):
             for row_points, row_sign in ((first, 1.0), (second, -1.0)):
                 for column_points, column_sign in ((first, -1.0), (second, 1.0)):
                     keep = column_points != facility  # the facility's offset is 0: it has no column
                     add(*_blocks(velocity + 2 * row_points[keep], column_offset + 2 * column_points[keep]))
                     coefficient = row_sign * column_sign / chain.point_masses[row_points[keep]]
-                    self._segment_terms.append((column_offset == 0, np.flatnonzero(keep), coefficient))
+                    which, coefficients = segment_terms[column_offset == 0]
+                    which.append(np.flatnonzero(keep))
+                    coefficients.append(coefficient)
+        # Per block matrix (K over positions, then C over rates): its segments' blocks in entry order, and the
+        # coefficient of each (sign over the row point's mass), so that one gather and one product make them.
+        self._segment_terms = tuple(
+            (is_position, np.concatenate(which), np.concatenate(coefficients)[:, None, None])
+            for is_position, (which, coefficients) in segment_terms.items()
+        )
         # Clamps: the node's and the facility's rows, over the node's position and rate and the rotor.
         self._clamp_nodes = ((1.0, facility + 1), (-1.0, facility - 1))
         for _, node in self._clamp_nodes:
@@ -138,11 +155,13 @@ class LumpedJacobian:
         elif chain.reaction is MotorReaction.OUTRIGGER:
             power_columns.append(layout.rotor_rate_index + 1)
         add(np.full(len(power_columns), layout.index("motor_work")), np.array(power_columns))
-        self._identity_count = coordinates
+        self._identity_values = np.ones(coordinates)
         all_rows, all_columns = np.concatenate(rows), np.concatenate(columns)
         size = layout.size
         keys, slots = np.unique(all_columns * size + all_rows, return_inverse=True)
         self._slots = slots
+        self._dense_slots = all_rows * size + all_columns
+        """Each entry's place in the dense matrix, row-major: summed there in the same order as into ``_slots``."""
         self._slot_count = keys.size
         self._indices = (keys % size).astype(np.int32)
         self._indptr = np.searchsorted(keys // size, np.arange(size + 1)).astype(np.int32)
@@ -165,18 +184,19 @@ class LumpedJacobian:
         lengths = parts.lengths
         units = parts.vectors / lengths[:, None]
         rates = offset_rates[1:] - offset_rates[:-1]
-        across = np.eye(2) - units[:, :, None] * units[:, None, :]
-        damping = np.where(carrying, chain.segment_damping, 0.0)
-        stiffness = np.where(carrying, chain.segment_stiffness, 0.0)
+        across = IDENTITY - units[:, :, None] * units[:, None, :]
+        # Times the mask rather than np.where, the same bits: c >= 0 and EA / L0 > 0.
+        damping = chain.segment_damping * carrying
+        stiffness = chain.segment_stiffness * carrying
         # K = u (k u + c (I - u u) w / L)^T + T (I - u u) / L;  C = c u u^T.
         transverse_rate = np.einsum("kij,kj->ki", across, rates) / lengths[:, None]
         gradient = stiffness[:, None] * units + damping[:, None] * transverse_rate
         block_k = units[:, :, None] * gradient[:, None, :]
-        block_k += (np.where(carrying, parts.tensions, 0.0) / lengths)[:, None, None] * across
+        block_k += (parts.tensions / lengths)[:, None, None] * across  # a slack segment's tension is +0
         block_c = damping[:, None, None] * units[:, :, None] * units[:, None, :]
         for is_position, which, coefficient in self._segment_terms:
             block = block_k if is_position else block_c
-            values.append((block[which] * coefficient[:, None, None]).ravel())
+            values.append((block[which] * coefficient).ravel())
 
         rotor_angle = float(y[layout.rotor_angle_index])
         rotor_rate = float(y[layout.rotor_rate_index])
@@ -228,16 +248,15 @@ class LumpedJacobian:
         delta, rate = held.deflection, held.rate
         radius_squared = float(x @ x)
         hold, total = clamp_hold(chain, radius_squared)
-        gain = 1.0 + CLAMP_CORE**2
+        gain = CLAMP_GAIN
         core_squared = total - radius_squared
         turned = QUARTER_TURN @ x
         cross = float(x[0] * v[1] - x[1] * v[0])
-        zero = np.zeros(2)
         # Gradients over the six columns (x, v, rotor angle, rotor rate).
-        d_delta = np.concatenate([turned / radius_squared, zero, [-1.0, 0.0]])
+        d_delta = np.concatenate([turned / radius_squared, ZERO_PAIR, BY_ROTOR_ANGLE])
         d_rate = np.concatenate([-(QUARTER_TURN @ v) / radius_squared - 2.0 * cross * x / radius_squared**2,
-                                 turned / radius_squared, [0.0, -1.0]])  # fmt: skip
-        d_total = np.concatenate([2.0 * x, zero, [0.0, 0.0]])
+                                 turned / radius_squared, BY_ROTOR_RATE])  # fmt: skip
+        d_total = np.concatenate([2.0 * x, ZERO_PAIR, ZERO_PAIR])
         ungated = k_root * delta + c_root * rate
         d_ungated = k_root * d_delta + c_root * d_rate
         across = -ungated * gain / total
@@ -246,9 +265,9 @@ class LumpedJacobian:
             -k_root * gain * core_squared * (2.0 * delta * d_delta / total**2 - 2.0 * delta**2 * d_total / total**3)
         )
         radial = -k_root * delta**2 * gain * core_squared / total**2
-        force = np.outer(turned, d_across) + np.outer(x, d_radial)
-        force[:, :2] += across * QUARTER_TURN + radial * np.eye(2)
-        d_hold = gain * 2.0 * core_squared / total**2 * np.concatenate([x, zero, [0.0, 0.0]])
+        force = turned[:, None] * d_across + x[:, None] * d_radial  # np.outer's products, without its call
+        force[:, :2] += across * QUARTER_TURN + radial * IDENTITY
+        d_hold = gain * 2.0 * core_squared / total**2 * np.concatenate([x, ZERO_PAIR, ZERO_PAIR])
         moment = hold * d_ungated + ungated * d_hold
         masses = chain.point_masses
         node = self._facility + (1 if side > 0 else -1)
@@ -280,7 +299,7 @@ class LumpedJacobian:
         elif self.chain.reaction is MotorReaction.OUTRIGGER:
             power.append(-torque)
         del layout
-        return np.concatenate([absolute, relative, np.ones(self._identity_count), theta_row, power])
+        return np.concatenate([absolute, relative, self._identity_values, theta_row, power])
 
     def matrix(self, y: FloatArray, torque: float) -> scipy.sparse.csc_matrix:
         """``d f / d y`` at ``y`` with the motor torque ``torque`` [N m] held, sparse."""
@@ -288,9 +307,10 @@ class LumpedJacobian:
         return scipy.sparse.csc_matrix((data, self._indices, self._indptr), shape=self._shape)
 
     def dense(self, y: FloatArray, torque: float) -> FloatArray:
-        """The same as a dense array."""
-        dense: FloatArray = self.matrix(y, torque).toarray()
-        return dense
+        """The same as a dense array, summed straight into it (building the sparse matrix first cost a sixth)."""
+        size = self._shape[0]
+        flat = np.bincount(self._dense_slots, weights=self._values(y, torque), minlength=size * size)
+        return cast(FloatArray, flat.reshape(self._shape))  # weighted: float64
 
     def bound(self, controls: Controls) -> JacobianFunction:
         """``(t, y) -> d f / d y`` with ``controls`` held, as scipy's implicit solvers call it: dense up to
