@@ -12,6 +12,7 @@ from typing import Any
 
 import pytest
 import rclpy
+from action_msgs.msg import GoalStatus
 from rclpy.action import ActionClient
 from rclpy.node import Node
 from rclpy.parameter import Parameter, parameter_value_to_python
@@ -106,9 +107,11 @@ def test_the_event_service_accepts_a_valid_request_and_refuses_an_invalid_one_wi
     assert "refused" in log
 
 
-def _paced_spin_scenario(directory: Path) -> Path:
+def _paced_spin_scenario(directory: Path, duration_s: float = 5000.0) -> Path:
+    """S3 paced at 250 simulated s per wall s, with tau_max and no torque of its own."""
+
     def edit(document: dict[str, Any]) -> None:
-        document["duration"] = 5000.0
+        document["duration"] = duration_s
         document["time"] = {"mode": "paced", "rate": 250.0}
         document["actuators"]["tau_max"] = TAU_MAX
         document["controller"]["motor_torque"] = 0.0
@@ -183,7 +186,7 @@ def test_the_spin_to_action_reaches_its_target_within_the_limits_reports_feedbac
         assert feedback[-1].value == pytest.approx(feedback[-1].spin_rate * 50000.0, rel=0.01)
         _done(node, handle.cancel_goal_async())
         cancelled = _done(node, handle.get_result_async())
-        assert cancelled.status == 5  # action_msgs/GoalStatus.STATUS_CANCELED
+        assert cancelled.status == GoalStatus.STATUS_CANCELED
         assert _get(node, parameters, "modes") == ["constant"]
         assert math.isnan(_get(node, parameters, "target_tip_speed"))
         assert _get(node, parameters, "target_spin_rate") == 0.0013
@@ -200,3 +203,28 @@ def test_the_spin_to_action_reaches_its_target_within_the_limits_reports_feedbac
     assert modes[0] == "constant"
     assert "spin_rate" in modes
     assert modes[-1] == "constant"
+
+
+def test_a_spin_to_goal_the_run_ends_before_is_aborted_with_the_value_it_reached(
+    tmp_path: Path, node: Node, ros_environment: dict[str, str]
+) -> None:
+    runner = start_tether("sim", str(_paced_spin_scenario(tmp_path, duration_s=1500.0)), "-o", str(tmp_path / "bag"),
+                          environment=ros_environment)  # fmt: skip
+    try:
+        wait_for_messages(tmp_path / "bag", topics.COMMAND.name, 3, runner)
+        spin_to = ActionClient(node, SpinTo, "/controller_node/spin_to")
+        assert spin_to.wait_for_server(timeout_sec=WAIT_S)
+        unreachable = SpinTo.Goal(target_kind=SpinTo.Goal.TARGET_TIP_SPEED, target=5000.0, tolerance=1.0)
+        handle = _done(node, spin_to.send_goal_async(unreachable))
+        assert handle.accepted
+        outcome = _done(node, handle.get_result_async())
+    finally:
+        stderr = runner.communicate(timeout=WAIT_S)[1]  # the run goes on to its end
+    assert runner.returncode == 0, stderr
+    assert outcome.status == GoalStatus.STATUS_ABORTED
+    start_tip_speed = 0.00111 * 50000.0  # S3's spin rate times its tip radius
+    assert start_tip_speed < outcome.result.value < 5000.0
+    assert outcome.result.work_done > 0.0
+    log = [message.msg for _, message in BagReader(tmp_path / "bag").decoded_messages("/rosout")
+           if message.name == "controller_node"]  # fmt: skip
+    assert any(line.startswith("SpinTo aborted: the run ended at t = 1500.000 s") for line in log), log

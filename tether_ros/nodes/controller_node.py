@@ -339,6 +339,19 @@ class ControllerNode(Node):
             self.get_logger().info(f"SpinTo reached {value:g} at t = {message.state.time:.3f} s")
             self.finish_spin_goal(result, "succeed")
 
+    def abort_spin_goal(self, final: StateSample) -> None:
+        """The run's last state came before a SpinTo goal's target: the goal is aborted, not left waiting."""
+        if self.spin_goal is None:
+            return
+        inputs = self.control_inputs(final)
+        value = self.spin_goal.value(inputs)
+        self.get_logger().warning(
+            f"SpinTo aborted: the run ended at t = {final.state.time:.3f} s with {value:g}, "
+            f"not within {self.spin_goal.tolerance:g} of {self.spin_goal.target:g}"
+        )
+        start_work = final.motor_work if self.spin_goal.start_work is None else self.spin_goal.start_work
+        self.finish_spin_goal(SpinTo.Result(value=value, work_done=final.motor_work - start_work), "abort")
+
     # ---------------------------------------------------------------- commands
     def retry_held(self) -> None:
         self.check_spin_cancel()
@@ -364,9 +377,10 @@ class ControllerNode(Node):
                 )
             return
         self.held = None
-        if message.step >= self.step_count:
-            return  # the final state: no step follows it
         self.configuration = with_end_masses(self.configuration, message.end1_mass, message.end2_mass)
+        if message.step >= self.step_count:
+            self.abort_spin_goal(message)
+            return  # the final state: no step follows it
         inputs = self.control_inputs(message)
         command = self.controller.command(inputs, self.control_step)
         fields = convert.command_fields(command, message.step + 1, message.time_ns)
