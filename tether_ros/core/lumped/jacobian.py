@@ -40,6 +40,10 @@ beats SuperLU's (BDF on S4 over 2 h: 1,399x real time against 1,084x); at N = 20
 QUARTER_TURN = np.array([[0.0, -1.0], [1.0, 0.0]])
 """Turns a vector +90 degrees: ``perp(x) = QUARTER_TURN @ x``."""
 IDENTITY = np.eye(2)
+QUARTER_TURN_ROWS = ((0.0, -1.0), (1.0, 0.0))
+IDENTITY_ROWS = ((1.0, 0.0), (0.0, 1.0))
+"""The same two matrices as Python floats, for the clamp's scalar arithmetic."""
+PAIR_RANGE = range(2)
 PAIR = np.arange(2)
 ZERO_PAIR = np.zeros(2)
 BY_ROTOR_ANGLE = np.array([-1.0, 0.0])
@@ -250,31 +254,51 @@ class LumpedJacobian:
         hold, total = clamp_hold(chain, radius_squared)
         gain = CLAMP_GAIN
         core_squared = total - radius_squared
-        turned = QUARTER_TURN @ x
-        cross = float(x[0] * v[1] - x[1] * v[0])
-        # Gradients over the six columns (x, v, rotor angle, rotor rate).
-        d_delta = np.concatenate([turned / radius_squared, ZERO_PAIR, BY_ROTOR_ANGLE])
-        d_rate = np.concatenate([-(QUARTER_TURN @ v) / radius_squared - 2.0 * cross * x / radius_squared**2,
-                                 turned / radius_squared, BY_ROTOR_RATE])  # fmt: skip
-        d_total = np.concatenate([2.0 * x, ZERO_PAIR, ZERO_PAIR])
+        # Python floats over the six columns (x, v, rotor angle, rotor rate): numpy's calls on six elements cost
+        # four times the arithmetic. Each entry takes the operations, in the order, of the vector form
+        # (d_across = -G d_ungated / s + ungated G d_s / s^2, ...), so the bits are the same.
+        point = x.tolist()
+        turned = (QUARTER_TURN @ x).tolist()
+        turned_rate = (QUARTER_TURN @ v).tolist()
+        x0, x1 = point
+        v0, v1 = v.tolist()
+        cross = x0 * v1 - x1 * v0
+        radius_fourth = radius_squared**2
+        total_squared, total_cubed = total**2, total**3
+        d_delta = (turned[0] / radius_squared, turned[1] / radius_squared, 0.0, 0.0, -1.0, 0.0)
+        d_rate = (
+            -turned_rate[0] / radius_squared - 2.0 * cross * x0 / radius_fourth,
+            -turned_rate[1] / radius_squared - 2.0 * cross * x1 / radius_fourth,
+            turned[0] / radius_squared, turned[1] / radius_squared, 0.0, -1.0,
+        )  # fmt: skip
+        d_total = (2.0 * x0, 2.0 * x1, 0.0, 0.0, 0.0, 0.0)
         ungated = k_root * delta + c_root * rate
-        d_ungated = k_root * d_delta + c_root * d_rate
+        d_ungated = [k_root * a + c_root * b for a, b in zip(d_delta, d_rate, strict=True)]
         across = -ungated * gain / total
-        d_across = -gain * d_ungated / total + ungated * gain * d_total / total**2
-        d_radial = (
-            -k_root * gain * core_squared * (2.0 * delta * d_delta / total**2 - 2.0 * delta**2 * d_total / total**3)
-        )
-        radial = -k_root * delta**2 * gain * core_squared / total**2
-        force = turned[:, None] * d_across + x[:, None] * d_radial  # np.outer's products, without its call
-        force[:, :2] += across * QUARTER_TURN + radial * IDENTITY
-        d_hold = gain * 2.0 * core_squared / total**2 * np.concatenate([x, ZERO_PAIR, ZERO_PAIR])
-        moment = hold * d_ungated + ungated * d_hold
-        masses = chain.point_masses
-        node = self._facility + (1 if side > 0 else -1)
+        d_across = [
+            -gain * u / total + ungated * gain * t / total_squared for u, t in zip(d_ungated, d_total, strict=True)
+        ]
+        radial_scale = -k_root * gain * core_squared
+        d_radial = [
+            radial_scale * (2.0 * delta * a / total_squared - 2.0 * delta**2 * t / total_cubed)
+            for a, t in zip(d_delta, d_total, strict=True)
+        ]
+        radial = -k_root * delta**2 * gain * core_squared / total_squared
+        force = [[turned[i] * a + point[i] * r for a, r in zip(d_across, d_radial, strict=True)] for i in PAIR_RANGE]
+        for i in PAIR_RANGE:
+            for j in PAIR_RANGE:
+                force[i][j] += across * QUARTER_TURN_ROWS[i][j] + radial * IDENTITY_ROWS[i][j]
+        hold_scale = gain * 2.0 * core_squared / total_squared
+        d_hold = (hold_scale * x0, hold_scale * x1, hold_scale * 0.0, hold_scale * 0.0, hold_scale * 0.0,
+                  hold_scale * 0.0)  # fmt: skip
+        moment = [hold * u + ungated * h for u, h in zip(d_ungated, d_hold, strict=True)]
+        node_mass = float(chain.point_masses[self._facility + (1 if side > 0 else -1)])
+        facility_mass = float(chain.point_masses[self._facility])
+        inertia = chain.rotor_inertia
         return (
-            (force / masses[node]).ravel(),
-            (-force / masses[self._facility]).ravel(),
-            moment / chain.rotor_inertia,
+            np.array([value / node_mass for row in force for value in row]),
+            np.array([-value / facility_mass for row in force for value in row]),
+            np.array([value / inertia for value in moment]),
         )
 
     def _values(self, y: FloatArray, torque: float) -> FloatArray:
