@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 import os
 import signal
+import subprocess
+import time
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -12,19 +14,28 @@ from typing import Any
 
 import pytest
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from tether_msgs.msg import TetherState
 
-from tether_ros import topics
+from tether_ros import cdr, convert, topics
 from tether_ros.bags.analysis import read_topic
+from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.bags.reader import BagReader
+from tether_ros.core.build import build_run
 from tether_ros.core.constants import NANOSECONDS_PER_SECOND
 from tether_ros.core.model import ActuatorLimits
+from tether_ros.core.run import Run
+from tether_ros.core.scenario import load_scenario
 from tether_ros.nodes import health
 from tether_ros.nodes.common import NodeConfigurationError
+from tether_ros.runner.processes import executable
+from tether_ros.runner.protocol import EXIT_TIMED_OUT
 
 from tests.ros.sim_runs import (
     RUN_TIMEOUT_S,
+    SCENARIOS,
     node_pids,
     scenario_variant,
     short_scenario,
@@ -256,3 +267,47 @@ def test_the_root_stress_check_is_the_largest_root_stress_of_the_state_over_the_
         assert float(status.values["value"]) == pytest.approx(expected, rel=1e-5)
         assert status.level == health.THRESHOLDS["root_stress"].level(expected)
     assert float(stress[-1].values["value"]) > 0.1  # the captured payloads load the roots
+
+
+def test_a_state_the_controller_holds_is_a_stall_warning_then_an_error_at_its_thresholds_before_it_gives_up(
+    probe: Any, ros_environment: dict[str, str]
+) -> None:
+    scenario = SCENARIOS / "s3_motorised_circular.yaml"
+    node = probe()
+    arrays: list[Any] = []
+    node.create_subscription(DiagnosticArray, health.DIAGNOSTICS_TOPIC, arrays.append, health.DIAGNOSTICS_QOS)
+    state_publisher = node.create_publisher(TetherState, topics.STATE.name, to_rclpy(topics.STATE.qos))
+    # No one subscribes to its commands as the 5 it waits for: it holds the state it gets.
+    parameters = {"scenario": scenario, "command_subscribers": 5, "hold_timeout": 3.0,
+                  "diagnostics.stall.warn": 0.5, "diagnostics.stall.error": 2.0}  # fmt: skip
+    overrides = [argument for name, value in parameters.items() for argument in ("-p", f"{name}:={value}")]
+    command = [str(executable("controller_node")), "--ros-args", *overrides]
+    controller = subprocess.Popen(command, env=ros_environment, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                  text=True)  # fmt: skip
+    try:
+        deadline = time.monotonic() + RUN_TIMEOUT_S
+        while state_publisher.get_subscription_count() == 0:
+            assert time.monotonic() < deadline, "controller_node never subscribed"
+            assert controller.poll() is None, controller.communicate()[1]
+            rclpy.spin_once(node, timeout_sec=0.1)
+        run = Run(build_run(load_scenario(scenario)))
+        codec = cdr.codec(topics.STATE.type_name)
+        state_publisher.publish(codec.encode(convert.state_fields(run.outputs(), 0, 0, 0)))
+        while controller.poll() is None:
+            assert time.monotonic() < deadline, "controller_node never gave up"
+            rclpy.spin_once(node, timeout_sec=0.1)
+        rclpy.spin_once(node, timeout_sec=0.5)
+        stdout, stderr = controller.communicate(timeout=RUN_TIMEOUT_S)
+    finally:
+        if controller.poll() is None:
+            controller.kill()
+            controller.communicate()
+    assert controller.returncode == EXIT_TIMED_OUT, stderr
+    assert "gave up after 3.0 s holding the state of step 0: waiting for subscribers on /tether/command 0/5" in stdout
+    stalls = [status for array in arrays for status in array.status if status.name == "controller_node: stall"]
+    levels = [status.level if isinstance(status.level, int) else int.from_bytes(status.level, "little")
+              for status in stalls]  # fmt: skip
+    assert levels[0] == WARN
+    assert levels[-1] == ERROR
+    assert levels == sorted(levels)
+    assert stalls[0].message.startswith("WARN: wall s holding the state of step 0, waiting for subscribers on")
