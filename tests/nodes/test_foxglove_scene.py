@@ -23,7 +23,7 @@ from tether_ros.core.scenario import load_scenario
 from tether_ros.core.state import Controls
 from tether_ros.nodes.foxglove_scene import BODY_SIZE_M, CONIC_POINTS, SCENE_EVERY, TRAIL_EVERY, Scene
 
-from tests.ros.sim_runs import SCENARIOS
+from tests.lumped_scenario import SCENARIOS
 
 METRES = 1e-6
 """Absolute tolerance on positions (m): the scene carries the state's doubles unchanged."""
