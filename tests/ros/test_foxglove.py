@@ -83,7 +83,9 @@ def test_a_websocket_client_sees_the_run_s_channels_and_decodes_a_tether_state(
 
 def _served(runner: subprocess.Popen[str]) -> tuple[FoxgloveClient, dict[str, dict[str, Any]]]:
     """A client of the server tether ARGUMENTS announced, and the channels it advertised (by topic)."""
-    client = FoxgloveClient(*_url(runner), timeout_s=WAIT_S)
+    host, port = _url(runner)
+    assert host == "127.0.0.1"  # this machine only, by default
+    client = FoxgloveClient(host, port, timeout_s=WAIT_S)
     client.next_json("serverInfo")
     return client, {channel["topic"]: channel for channel in client.next_json("advertise")["channels"]}
 
@@ -190,6 +192,7 @@ def test_tether_play_serves_a_bag_to_foxglove(tmp_path: Path, ros_environment: d
                           environment=ros_environment)  # fmt: skip
     try:
         host, port = _url(player)
+        assert host == "127.0.0.1"  # this machine only, by default
         client = FoxgloveClient(host, port, timeout_s=WAIT_S)
         client.next_json("serverInfo")
         channels = {channel["topic"]: channel for channel in client.next_json("advertise")["channels"]}
