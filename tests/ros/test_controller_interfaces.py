@@ -107,8 +107,9 @@ def test_the_event_service_accepts_a_valid_request_and_refuses_an_invalid_one_wi
     assert "refused" in log
 
 
-def _paced_spin_scenario(directory: Path, duration_s: float = 5000.0) -> Path:
-    """S3 paced at 250 simulated s per wall s, with tau_max and no torque of its own."""
+def _paced_spin_scenario(directory: Path, duration_s: float = 10000.0) -> Path:
+    """S3 paced at 250 simulated s per wall s, with tau_max and no torque of its own (by default 40 s of wall
+    time, more than a test that stops it with SIGINT needs)."""
 
     def edit(document: dict[str, Any]) -> None:
         document["duration"] = duration_s
@@ -190,6 +191,24 @@ def test_the_spin_to_action_reaches_its_target_within_the_limits_reports_feedbac
         assert _get(node, parameters, "modes") == ["constant"]
         assert math.isnan(_get(node, parameters, "target_tip_speed"))
         assert _get(node, parameters, "target_spin_rate") == 0.0013
+
+        # A change of the modes or a target while a goal runs overrides it (a gain does not): aborted.
+        feedback.clear()
+        handle = _done(node, spin_to.send_goal_async(far, lambda message: feedback.append(message.feedback)))
+        assert handle.accepted
+        deadline = time.monotonic() + WAIT_S
+        while not feedback:
+            assert time.monotonic() < deadline, "no feedback"
+            rclpy.spin_once(node, timeout_sec=0.1)
+        result_future = handle.get_result_async()
+        (accepted,) = _set(node, parameters, bandwidth=0.04)
+        assert accepted.successful
+        assert not result_future.done()
+        (accepted,) = _set(node, parameters, modes=["constant"])
+        assert accepted.successful
+        overridden = _done(node, result_future)
+        assert overridden.status == GoalStatus.STATUS_ABORTED
+        assert overridden.result.value == pytest.approx(feedback[-1].value, rel=0.05)
         time.sleep(1.0)  # a few more paced steps, whose commands are the constant mode's again
     finally:
         runner.send_signal(signal.SIGINT)
@@ -199,6 +218,8 @@ def test_the_spin_to_action_reaches_its_target_within_the_limits_reports_feedbac
            if message.name == "controller_node"]  # fmt: skip
     assert any(line.startswith("refused bandwidth = -1.0: bandwidth: must be > 0") for line in log)
     assert "set bandwidth = 0.05: modes now constant" in log
+    assert "SpinTo aborted: modes = ['constant'] overrides the goal" in log
+    assert not any(line.startswith("SpinTo aborted: bandwidth") for line in log)
     modes = list(read_topic(tmp_path / "bag", topics.COMMAND.name).column("mode"))
     assert modes[0] == "constant"
     assert "spin_rate" in modes

@@ -76,6 +76,8 @@ STALL_REPORT_PERIOD_S = 1.0
 SPIN_TO_ACTION = "~/spin_to"
 SPIN_TO_TARGETS = {SpinTo.Goal.TARGET_SPIN_RATE: "target_spin_rate", SpinTo.Goal.TARGET_TIP_SPEED: "target_tip_speed"}
 """The runtime parameter each SpinTo target kind sets."""
+SPIN_GOAL_PARAMETERS = ("modes", *SPIN_TO_TARGETS.values())
+"""What a running SpinTo goal sets: another change of one of them overrides the goal, which is aborted."""
 DEFAULT_TOLERANCE = 0.01
 """A SpinTo goal with tolerance 0 is reached within this fraction of its target."""
 
@@ -164,6 +166,8 @@ class SpinGoal:
     start_work: float | None = None
     last: tuple[float, float] | None = None
     """(simulation s, value) of the last state, for the time-left estimate."""
+    work_done: float = 0.0
+    """J, motor work from the goal's first state to the last."""
 
     def value(self, inputs: ControlInputs) -> float:
         """The goal's quantity in a state: the spin rate, or the tip speed the spin_rate loop targets."""
@@ -268,6 +272,11 @@ class ControllerNode(Node):
             return SetParametersResult(successful=False, reason=str(error))
         apply(self.controller, tuning)
         self.get_logger().info(f"set {described}: modes now {'+'.join(self.controller.modes)}")
+        if self.spin_goal is not None and any(name in SPIN_GOAL_PARAMETERS for name, _ in changes):
+            goal = self.spin_goal
+            self.get_logger().warning(f"SpinTo aborted: {described} overrides the goal")
+            value = math.nan if goal.last is None else goal.last[1]
+            self.finish_spin_goal(SpinTo.Result(value=value, work_done=goal.work_done), "abort")
         return SetParametersResult(successful=True)
 
     # ---------------------------------------------------------------- SpinTo action
@@ -304,10 +313,14 @@ class ControllerNode(Node):
         result: SpinTo.Result = await self.spin_goal.done
         return result
 
-    def finish_spin_goal(self, result: SpinTo.Result, how: str) -> None:
+    def finish_spin_goal(self, result: SpinTo.Result, how: str, restore: bool = False) -> None:
+        """End the running goal (``how``: its handle's succeed, abort or canceled); ``restore``: with the
+        modes and targets it replaced (set once it no longer runs, so not taken as an override of it)."""
         goal = self.spin_goal
         assert goal is not None
         self.spin_goal = None
+        if restore:
+            self.set_parameters_atomically(goal.previous)
         getattr(goal.handle, how)()
         goal.done.set_result(result)
 
@@ -315,9 +328,8 @@ class ControllerNode(Node):
         """A cancelled SpinTo goal puts back the modes and targets it replaced."""
         goal = self.spin_goal
         if goal is not None and goal.handle.is_cancel_requested:
-            self.set_parameters_atomically(goal.previous)
+            self.finish_spin_goal(SpinTo.Result(), "canceled", restore=True)
             self.get_logger().info(f"SpinTo cancelled: modes back to {'+'.join(self.controller.modes)}")
-            self.finish_spin_goal(SpinTo.Result(), "canceled")
 
     def spin_goal_progress(self, message: StateSample, inputs: ControlInputs, command: Command) -> None:
         goal = self.spin_goal
@@ -325,6 +337,7 @@ class ControllerNode(Node):
             return
         if goal.start_work is None:
             goal.start_work = message.motor_work
+        goal.work_done = message.motor_work - goal.start_work
         value = goal.value(inputs)
         feedback = SpinTo.Feedback(
             spin_rate=inputs.spin_rate,
@@ -334,7 +347,7 @@ class ControllerNode(Node):
         )
         goal.handle.publish_feedback(feedback)
         if abs(goal.target - value) <= goal.tolerance:
-            result = SpinTo.Result(value=value, work_done=message.motor_work - goal.start_work)
+            result = SpinTo.Result(value=value, work_done=goal.work_done)
             result.time_reached.sec, result.time_reached.nanosec = divmod(message.time_ns, NANOSECONDS_PER_SECOND)
             self.get_logger().info(f"SpinTo reached {value:g} at t = {message.state.time:.3f} s")
             self.finish_spin_goal(result, "succeed")
