@@ -11,7 +11,8 @@ Its modes, targets and gains are runtime parameters (``set_parameters``; :mod:`c
 change is validated, a refused one keeps the old value and says why, and every change is logged (``/rosout``)
 and shows in the next command's ``mode`` field when the modes change. The action ``~/spin_to``
 (``tether_msgs/action/SpinTo``) spins the tether to a target spin rate or tip speed with the spin_rate loop
-(within tau_max and P_max), with feedback per state; a cancel returns to the modes and targets before it.
+(within tau_max and P_max), with feedback per state; a cancel returns to the modes and targets before it,
+and a ``set_parameters`` change of those, or the run's last state, aborts it.
 Every ``diagnostics.every`` commands it publishes the actuators' saturation (torque, power, force) on
 ``/diagnostics``, and a state held too long (a stalled lockstep) when it is.
 """
