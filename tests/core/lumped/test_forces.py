@@ -20,7 +20,7 @@ import sympy  # type: ignore[import-untyped]
 
 from tether_ros.core.lumped import LumpedPlant, LumpedState
 from tether_ros.core.lumped.clamp import CLAMP_CORE, clamp
-from tether_ros.core.lumped.forces import segments
+from tether_ros.core.lumped.forces import segments, tension_law
 from tether_ros.core.lumped.jacobian import DENSE_UP_TO, LumpedJacobian
 from tether_ros.core.model import MotorReaction, Outrigger
 from tether_ros.core.state import Controls
@@ -202,6 +202,41 @@ def test_the_jacobian_equals_central_differences_of_the_right_hand_side(case: st
     assert sparse.nnz < 0.25 * vector.size**2
     given = lumped.jacobian(controls, state)(0.0, vector)
     assert np.array_equal(given.toarray() if scipy.sparse.issparse(given) else given, analytic)
+
+
+@pytest.mark.parametrize("damping_ratio", [0.0, 0.3])
+def test_the_tension_law_is_the_masked_formula_bit_for_bit_with_positive_zeros_where_slack(
+    damping_ratio: float,
+) -> None:
+    # The law is written without np.where for speed; the masked formula is the spec's, and a slack
+    # segment's tension must be +0 (a -0 would change the shape's bits and the Jacobian's mask).
+    chain = plant(configuration(), segments=6, damping_ratio=damping_ratio).chain
+    rng = np.random.default_rng(11)
+    rest = chain.rest_length
+    lengths = rest * np.concatenate([[1.0, 1.0 + 1e-12, 1.0 - 1e-12], rng.uniform(0.9, 1.1, chain.point_count - 4)])
+    rates = np.concatenate([[-1.0, 0.0, 1.0], rng.normal(0.0, 5.0, chain.point_count - 4)])
+    elastic, tensions = tension_law(chain, lengths, rates)
+    taut = lengths - rest > 0.0
+    expected_elastic = np.where(taut, chain.segment_stiffness * (lengths - rest), 0.0)
+    damped = np.maximum(expected_elastic + chain.segment_damping * rates, 0.0)
+    expected_tensions = np.where(taut, damped, 0.0)
+    assert np.array_equal(elastic, expected_elastic)
+    assert np.array_equal(tensions, expected_tensions)
+    assert not np.any(np.signbit(elastic))
+    assert not np.any(np.signbit(tensions))
+    assert 0 < np.count_nonzero(taut) < taut.size  # both branches are exercised
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_the_dense_jacobian_is_the_sparse_one_bit_for_bit(case: str) -> None:
+    # dense() sums the entries straight into the matrix; the order of the sums is the sparse one's.
+    lumped = CASES[case]()
+    jacobian = LumpedJacobian(lumped.chain, lumped.layout)
+    for seed in range(RANDOM_STATES):
+        vector = lumped.layout.pack(_random_state(lumped, seed))
+        dense = jacobian.dense(vector, TORQUE_NM)
+        assert np.array_equal(dense, jacobian.matrix(vector, TORQUE_NM).toarray()), (case, seed)
+        assert np.count_nonzero(dense) > vector.size  # more than the identity block: not trivially equal
 
 
 @pytest.mark.parametrize(("segments", "sparse"), [(10, False), (20, True)])
