@@ -13,6 +13,7 @@ import signal
 import sys
 
 import rclpy
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -21,6 +22,8 @@ from tether_msgs.msg import PayloadEventReport, TetherCommand, TetherState
 STREAM = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 RETRY_PERIOD_S = 0.01
+STOP_POLL_S = 0.1
+"""Longest wait before a stop signal is seen (the retry timer wakes the loop far more often)."""
 
 
 class PdSpinController(Node):
@@ -68,17 +71,21 @@ class PdSpinController(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    # Ctrl-C and SIGTERM as Python's KeyboardInterrupt, not rclpy's handlers: theirs shut the context down
-    # under a running spin, which can then fail with an RCLError traceback instead of ending.
+    # Ctrl-C and SIGTERM only ask the loop below to stop. rclpy's own handlers shut the context down under a
+    # running spin, and an exception raised into it (KeyboardInterrupt) can land anywhere inside rclpy: either
+    # can end in a traceback instead of a clean exit.
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop_signals: list[int] = []
     for number in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(number, signal.default_int_handler)
+        signal.signal(number, lambda signum, frame: stop_signals.append(signum))
     node = PdSpinController()
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
     try:
-        rclpy.spin(node)
-    except KeyboardInterrupt:
-        pass
+        while not stop_signals:
+            executor.spin_once(timeout_sec=STOP_POLL_S)
     finally:
+        executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
     return 0
