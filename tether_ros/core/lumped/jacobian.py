@@ -10,7 +10,8 @@ solver's Newton iteration converges on them as soon as it has on the rest.
 
 The matrix is sparse (a node couples to its neighbours, to the facility and, through the facility's
 acceleration, to the root nodes and the rotor) and its pattern is fixed for a plant: it is laid out once,
-and each evaluation only computes the entries' values and sums them into the compressed columns.
+and each evaluation only computes the entries' values and sums them into the compressed columns (or, for
+the dense matrix, straight into its places, in the same order).
 """
 
 from __future__ import annotations
