@@ -25,7 +25,8 @@ from tether_ros.core.events import EventReport
 from tether_ros.core.orbits import OrbitElements
 from tether_ros.core.outputs import TetherOutputs
 from tether_ros.core.released import ReleasedBodyState
-from tether_ros.core.scenario import Event, ScenarioError, describe_validation_error
+from tether_ros.core.scenario import ScenarioError, describe_validation_error
+from tether_ros.core.scenario_sections import Event
 
 Fields = dict[str, Any]
 

@@ -15,7 +15,8 @@ from tether_ros.core.dynamics import EquationsOfMotion
 from tether_ros.core.integrator import IntegratorSettings, Leg, StepStatus, advance
 from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.run import Run, RunStatus
-from tether_ros.core.scenario import Event, Scenario, load_scenario
+from tether_ros.core.scenario import Scenario, load_scenario
+from tether_ros.core.scenario_sections import Event
 from tether_ros.core.state import Controls, StateLayout
 
 from tests.core.cases import cartmell_config, hanging_state, s4_state

@@ -7,7 +7,7 @@ from pydantic import ValidationError
 
 from tether_ros.bags.types import project_typestore
 from tether_ros.bags.writer import COMPRESSIONS
-from tether_ros.core import scenario as schema
+from tether_ros.core import scenario_sections as sections
 from tether_ros.core.enumerations import (
     BAG_COMPRESSIONS,
     CONTROLLER_MODES,
@@ -48,16 +48,16 @@ def test_the_core_enums_and_the_solvers_follow_the_tables() -> None:
 def test_the_schema_takes_the_controller_modes_of_the_table_and_no_other() -> None:
     for mode in CONTROLLER_MODES:
         gains = {"spin_rate": {"target_spin_rate": 0.1}} if mode == "spin_rate" else {}
-        assert schema.Controller.model_validate({"modes": [mode], **gains}).modes == [mode]
+        assert sections.Controller.model_validate({"modes": [mode], **gains}).modes == [mode]
     with pytest.raises(ValidationError, match="Input should be 'constant', 'spin_rate' or 'axial_reset'"):
-        schema.Controller.model_validate({"modes": ["cruise_control"]})
+        sections.Controller.model_validate({"modes": ["cruise_control"]})
 
 
 def test_the_schema_takes_the_integrator_methods_of_the_table_and_no_other() -> None:
     for method in INTEGRATOR_METHODS:
-        assert schema.Integrator.model_validate({"method": method}).method == method
+        assert sections.Integrator.model_validate({"method": method}).method == method
     with pytest.raises(ValidationError, match="Input should be 'DOP853', 'RK45', 'RK23', 'Radau', 'BDF' or 'LSODA'"):
-        schema.Integrator.model_validate({"method": "Euler"})
+        sections.Integrator.model_validate({"method": "Euler"})
 
 
 def test_the_bag_writer_compresses_the_compressions_of_the_table() -> None:
@@ -66,6 +66,6 @@ def test_the_bag_writer_compresses_the_compressions_of_the_table() -> None:
 
 def test_the_velocity_modes_with_a_vector_are_the_core_s_inertial_and_relative_velocities() -> None:
     for mode in VELOCITY_MODES:
-        velocity = schema.Velocity.model_validate({"mode": mode, "vector": [1.0, 2.0], "apogee": 1e7})
+        velocity = sections.Velocity.model_validate({"mode": mode, "vector": [1.0, 2.0], "apogee": 1e7})
         has_vector = isinstance(velocity.core(), InertialVelocity | RelativeVelocity)
         assert has_vector == (mode in VELOCITY_MODES_WITH_VECTOR), mode

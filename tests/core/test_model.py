@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from tether_ros.core import scenario as schema
+from tether_ros.core import scenario_sections as sections
 from tether_ros.core.constants import MU_EARTH_M3PS2, MU_EARTH_PAPERS_M3PS2
 from tether_ros.core.errors import ModelParameterError
 from tether_ros.core.model import (
@@ -37,7 +37,7 @@ def cartmell_model(**changes: Any) -> TetherModel:
 
 
 def test_the_only_default_mu_is_the_scenarios_the_papers_value() -> None:
-    assert schema.Earth().mu == MU_EARTH_PAPERS_M3PS2
+    assert sections.Earth().mu == MU_EARTH_PAPERS_M3PS2
     with pytest.raises(TypeError):
         Earth()  # type: ignore[call-arg]
 

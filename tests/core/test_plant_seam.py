@@ -26,7 +26,8 @@ from tether_ros.core.outputs import TetherOutputs
 from tether_ros.core.plant import EndStop, Outcome, RightHandSide, Vectors
 from tether_ros.core.released import ReleasedBody
 from tether_ros.core.run import Run, RunStatus
-from tether_ros.core.scenario import Event, load_scenario
+from tether_ros.core.scenario import load_scenario
+from tether_ros.core.scenario_sections import Event
 from tether_ros.core.state import Controls
 from tether_ros.core.tether import FloatArray
 from tether_ros.runner import outbox

@@ -9,7 +9,8 @@ import pytest
 
 from tether_ros.core.build import build_run, event_groups
 from tether_ros.core.run import Run, RunFinishedError, RunStatus, stop_description
-from tether_ros.core.scenario import Event, Scenario, Velocity, load_scenario
+from tether_ros.core.scenario import Scenario, load_scenario
+from tether_ros.core.scenario_sections import Event, Velocity
 from tether_ros.core.state import Controls
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"

@@ -12,16 +12,15 @@ from pydantic import BaseModel
 from tether_ros.core.build import build_run
 from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
 from tether_ros.core.scenario import (
-    CORE_KEYS,
     Scenario,
     ScenarioError,
     load_scenario,
     load_scenario_text,
     parse_scenario,
     read_yaml,
-    scenario_key,
     scenario_to_yaml,
 )
+from tether_ros.core.scenario_sections import CORE_KEYS, scenario_key
 
 SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 

@@ -19,9 +19,11 @@ import yaml
 from tether_ros.cli.main import main
 from tether_ros.core import run as run_module
 from tether_ros.core import scenario as schema
+from tether_ros.core import scenario_bounds as bounds
 from tether_ros.core.build import build_run, event_groups
 from tether_ros.core.run import Run
-from tether_ros.core.scenario import Event, ScenarioError, load_scenario, load_scenario_text, read_yaml
+from tether_ros.core.scenario import ScenarioError, load_scenario, load_scenario_text, read_yaml
+from tether_ros.core.scenario_sections import Event
 from tether_ros.core.schedule import EventGroup, joined
 
 SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
@@ -136,7 +138,7 @@ def test_a_run_through_the_nodes_refuses_the_same_scenarios_before_starting_them
 def test_the_bounds_refuse_none_of_the_shipped_scenarios() -> None:
     for path in sorted(SCENARIOS_DIR.glob("*.yaml")):
         setup = build_run(load_scenario(path), str(path))
-        assert setup.step_count <= schema.MAX_CONTROL_STEPS, path.name
+        assert setup.step_count <= bounds.MAX_CONTROL_STEPS, path.name
 
 
 def test_a_key_given_twice_is_refused_naming_it_and_both_lines(
@@ -158,7 +160,7 @@ def test_a_nested_key_given_twice_is_refused_but_a_merge_may_override() -> None:
 
 
 def test_nesting_a_thousand_deep_is_refused_without_recursing() -> None:
-    with pytest.raises(ScenarioError, match=rf"nested more than {schema.MAX_NESTING_DEPTH} levels deep at line 1"):
+    with pytest.raises(ScenarioError, match=rf"nested more than {bounds.MAX_NESTING_DEPTH} levels deep at line 1"):
         load_scenario_text("name: " + "[" * 1000 + "]" * 1000, "deep.yaml")
 
 
@@ -191,7 +193,7 @@ def test_a_scenario_path_that_is_not_a_regular_file_is_refused_before_reading(
 
 def test_a_scenario_file_over_the_size_limit_is_refused_before_reading(tmp_path: Path) -> None:
     path = tmp_path / "big.yaml"
-    path.write_bytes(b"#" * (schema.MAX_SCENARIO_BYTES + 1))
+    path.write_bytes(b"#" * (bounds.MAX_SCENARIO_BYTES + 1))
     with pytest.raises(ScenarioError, match=r"big.yaml: cannot read scenario: 1,048,577 bytes, more than 1,048,576"):
         load_scenario(path)
 
@@ -199,8 +201,8 @@ def test_a_scenario_file_over_the_size_limit_is_refused_before_reading(tmp_path:
 def test_more_events_than_the_bound_are_refused_naming_events() -> None:
     document = _document()
     loss = {"kind": "loss", "end": 2, "mass": 1.0, "time": 10.0}
-    document["events"] = [{"id": f"e{index}", **loss} for index in range(schema.MAX_EVENTS + 1)]
-    with pytest.raises(ScenarioError, match=rf"case.yaml: events: List should have at most {schema.MAX_EVENTS} items"):
+    document["events"] = [{"id": f"e{index}", **loss} for index in range(bounds.MAX_EVENTS + 1)]
+    with pytest.raises(ScenarioError, match=rf"case.yaml: events: List should have at most {bounds.MAX_EVENTS} items"):
         schema.parse_scenario(document, "case.yaml")
 
 
@@ -236,7 +238,7 @@ def test_a_split_size_is_a_whole_number_of_bytes_named_as_the_scenario_key() -> 
 def test_the_smallest_split_is_the_bag_writers() -> None:
     from tether_ros.bags.writer import MIN_SPLIT_SIZE_BYTES
 
-    assert schema.MIN_SPLIT_SIZE_BYTES == MIN_SPLIT_SIZE_BYTES
+    assert bounds.MIN_SPLIT_SIZE_BYTES == MIN_SPLIT_SIZE_BYTES
 
 
 def test_a_taper_overflowing_its_density_is_refused_by_the_schema_with_the_core_s_rule() -> None:
@@ -251,7 +253,7 @@ def test_a_taper_overflowing_its_density_is_refused_by_the_schema_with_the_core_
 def test_a_tether_heavier_than_any_body_may_be_is_refused_naming_its_mass_law() -> None:
     """Issue 16 item 15: design_tip_mass 1e308 gave state.r = nan; a tether over MAX_MASS_KG is refused."""
     document = _changed(_document(), "tether.cross_section_area", 1.0)
-    document["tether"]["material_density"] = schema.MAX_DENSITY_KGPM3
+    document["tether"]["material_density"] = bounds.MAX_DENSITY_KGPM3
     with pytest.raises(
         ScenarioError, match=r"tether.cross_section_area: makes a tether of 1e\+10 kg, more than 1e\+09"
     ):

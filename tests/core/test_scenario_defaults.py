@@ -11,6 +11,8 @@ from pydantic import BaseModel
 
 from tether_ros.core import control, model
 from tether_ros.core import scenario as schema
+from tether_ros.core import scenario_sections as sections
+from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
 from tether_ros.core.integrator import IntegratorSettings
 from tether_ros.core.run import RunSettings
 
@@ -49,12 +51,12 @@ def comparable(value: Any) -> Any:
 
 
 PAIRS = [
-    (schema.Integrator, IntegratorSettings, {"method", "rtol", "atol"}),
-    (schema.Actuators, model.ActuatorLimits, {"tau_max", "power_max", "force_max", "z_max"}),
-    (schema.Controller, control.ControllerConfig, {"modes", "motor_torque", "axial_force", "spin_rate", "on_event"}),
-    (schema.SpinRateGains, control.SpinRateGains, {"target_spin_rate", "target_tip_speed", "bandwidth"}),
-    (schema.AxialResetGains, control.AxialResetGains, {"natural_frequency", "damping_ratio"}),
-    (schema.Publish, RunSettings, {"orbit_every", "markers_every", "released_every", "shape_every", "clock_every"}),
+    (sections.Integrator, IntegratorSettings, {"method", "rtol", "atol"}),
+    (sections.Actuators, model.ActuatorLimits, {"tau_max", "power_max", "force_max", "z_max"}),
+    (sections.Controller, control.ControllerConfig, {"modes", "motor_torque", "axial_force", "spin_rate", "on_event"}),
+    (sections.SpinRateGains, control.SpinRateGains, {"target_spin_rate", "target_tip_speed", "bandwidth"}),
+    (sections.AxialResetGains, control.AxialResetGains, {"natural_frequency", "damping_ratio"}),
+    (sections.Publish, RunSettings, {"orbit_every", "markers_every", "released_every", "shape_every", "clock_every"}),
     (schema.Scenario, model.TetherModel, {"gravity_elements", "axial_drive", "outrigger"}),
 ]
 
@@ -72,16 +74,16 @@ def test_the_schema_s_defaults_are_the_core_s_by_name(
 
 
 def test_the_motor_reaction_defaults_to_the_same_in_the_actuators_and_the_model() -> None:
-    assert schema.Actuators().motor_reaction == core_defaults(model.TetherModel)["motor_reaction"].value
+    assert sections.Actuators().motor_reaction == core_defaults(model.TetherModel)["motor_reaction"].value
 
 
 def test_the_controller_s_axial_reset_defaults_to_the_core_s_gains() -> None:
-    ours = schema.Controller().axial_reset
+    ours = sections.Controller().axial_reset
     theirs = control.ControllerConfig().axial_reset
     assert (ours.natural_frequency, ours.damping_ratio) == (theirs.natural_frequency, theirs.damping_ratio)
 
 
 def test_the_papers_gravitational_parameter_is_the_schema_s_default_and_the_core_has_none() -> None:
     """One place for mu's default: the core's Earth is always given one (docs/model.md)."""
-    assert schema.Earth().mu == schema.MU_EARTH_PAPERS_M3PS2
+    assert sections.Earth().mu == MU_EARTH_PAPERS_M3PS2
     assert core_defaults(model.Earth)["mu"] is _NO_DEFAULT

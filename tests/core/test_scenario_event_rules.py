@@ -20,7 +20,8 @@ from tether_ros import convert
 from tether_ros.cli.main import main
 from tether_ros.core.errors import EventRefusedError, ParameterError
 from tether_ros.core.event_specs import Capture, EventKind, Release
-from tether_ros.core.scenario import Event, ScenarioError, load_scenario, read_yaml
+from tether_ros.core.scenario import ScenarioError, load_scenario, read_yaml
+from tether_ros.core.scenario_sections import Event
 from tether_ros.core.velocities import IdealCapture
 
 SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"

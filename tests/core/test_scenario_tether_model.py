@@ -9,14 +9,14 @@ import pytest
 from tether_ros.core.build import build_run
 from tether_ros.core.scenario import (
     LUMPED_INTEGRATOR_DEFAULT,
-    LUMPED_ONLY_KEYS,
-    MAX_SEGMENTS,
     ScenarioError,
     load_scenario_text,
     parse_scenario,
     read_yaml,
     scenario_to_yaml,
 )
+from tether_ros.core.scenario_bounds import MAX_SEGMENTS
+from tether_ros.core.scenario_sections import LUMPED_ONLY_KEYS
 
 RIGID = """
 name: minimal

@@ -26,7 +26,7 @@ from tether_ros import convert, topics
 from tether_ros.bags.analysis import read_topic
 from tether_ros.bags.rclpy_qos import to_rclpy
 from tether_ros.bags.reader import BagReader
-from tether_ros.core.scenario import Event
+from tether_ros.core.scenario_sections import Event
 from tether_ros.runner.processes import executable
 
 from tests.ros.sim_runs import SCENARIOS, scenario_variant, start_tether, wait_for_messages

@@ -13,7 +13,8 @@ from tether_ros.bags.analysis import read_topic
 from tether_ros.bags.errors import BagExistsError
 from tether_ros.bags.reader import BagReader
 from tether_ros.core.run import RunStatus
-from tether_ros.core.scenario import Controller, Scenario, SpinRateGains, load_scenario
+from tether_ros.core.scenario import Scenario, load_scenario
+from tether_ros.core.scenario_sections import Controller, SpinRateGains
 from tether_ros.runner.headless import run_headless
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
@@ -98,7 +99,8 @@ def test_an_event_the_core_refuses_ends_a_headless_run_with_the_reason(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     from tether_ros.cli.main import main
-    from tether_ros.core.scenario import Event, scenario_to_yaml
+    from tether_ros.core.scenario import scenario_to_yaml
+    from tether_ros.core.scenario_sections import Event
 
     too_much = Event(id="huge_loss", kind="loss", end=2, trigger="time", time=20.0, mass=1.0e9)
     scenario = shortened("s6_loss_circular_50", 60.0).model_copy(update={"events": [too_much]})

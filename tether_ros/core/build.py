@@ -8,6 +8,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from tether_ros.core import scenario as schema
+from tether_ros.core import scenario_sections as sections
 from tether_ros.core.control import AxialResetGains, ControllerConfig, SpinRateGains
 from tether_ros.core.errors import EventRefusedError, ParameterError
 from tether_ros.core.events import Capture, Release
@@ -44,7 +45,7 @@ def build_settings(scenario: schema.Scenario) -> RunSettings:
     )
 
 
-def trigger_of(event: schema.Event) -> Trigger:
+def trigger_of(event: sections.Event) -> Trigger:
     if event.trigger == "time":
         return TimeTrigger(event.time)
     if event.trigger == "perigee":
@@ -52,12 +53,12 @@ def trigger_of(event: schema.Event) -> Trigger:
     return AlignmentTrigger(end1_up=event.trigger == "end1_up", after=event.time)
 
 
-def event_groups(events: Sequence[schema.Event]) -> list[EventGroup]:
+def event_groups(events: Sequence[sections.Event]) -> list[EventGroup]:
     """Groups in the order their first event appears, each with its first event's trigger.
 
     Linear in the events (a scenario may carry thousands): each group is built once, after all have joined.
     """
-    grouped: dict[str, list[schema.Event]] = {}
+    grouped: dict[str, list[sections.Event]] = {}
     for event in events:
         grouped.setdefault(event.group or event.id, []).append(event)
     groups = []
@@ -123,7 +124,7 @@ def build_plant(
     if tether.model == "rigid":
         plant, state = RigidPlant(configuration), initial_state
     else:
-        given = {key: getattr(tether, key) for key in schema.LUMPED_ONLY_KEYS if getattr(tether, key) is not None}
+        given = {key: getattr(tether, key) for key in sections.LUMPED_ONLY_KEYS if getattr(tether, key) is not None}
         lumped = LumpedPlant.of(configuration, LumpedSettings(**given))
         plant, state = lumped, lumped.initial_state(initial_state)
     plant.layout.pack(state)  # refuses what the layout holds fixed (z_dot without the axial drive, ...)
@@ -186,7 +187,7 @@ def _built(source: str, section: str, build: Callable[[], _Built]) -> _Built:
     except BoundError as error:
         raise schema.ScenarioError(f"{source}: {error.key}: {error}") from None
     except BUILD_ERRORS as error:
-        key = schema.scenario_key(error.parameter) if isinstance(error, ParameterError) else section
+        key = sections.scenario_key(error.parameter) if isinstance(error, ParameterError) else section
         raise schema.ScenarioError(f"{source}: {key}: {error}") from None
 
 

@@ -17,7 +17,6 @@ from typing import Annotated, Any
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from tether_ros.core.scenario import (
-    KeyedValueError,
     Scenario,
     ScenarioError,
     describe_validation_error,
@@ -25,6 +24,7 @@ from tether_ros.core.scenario import (
     parse_scenario,
     read_yaml,
 )
+from tether_ros.core.scenario_sections import KeyedValueError
 from tether_ros.sweep import paths
 from tether_ros.sweep.errors import SweepError
 from tether_ros.sweep.metrics import METRICS

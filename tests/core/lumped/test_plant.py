@@ -17,7 +17,8 @@ from tether_ros.core.lumped import LumpedPlant, LumpedSettings, TetherShapeRecor
 from tether_ros.core.outputs import TetherOutputs
 from tether_ros.core.rigid import RigidPlant
 from tether_ros.core.run import Run, RunStatus
-from tether_ros.core.scenario import Event, Velocity, load_scenario
+from tether_ros.core.scenario import load_scenario
+from tether_ros.core.scenario_sections import Event, Velocity
 from tether_ros.core.state import Controls
 from tether_ros.core.triggers import AlignmentTrigger
 
