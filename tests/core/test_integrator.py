@@ -10,12 +10,13 @@ import pytest
 
 from tether_ros.core.errors import (
     ControlLimitError,
+    IntegrationBudgetError,
     IntegrationFailedError,
     IntegratorSettingsError,
     StateValueError,
     TriggerParameterError,
 )
-from tether_ros.core.integrator import IntegratorSettings, StepStatus, advance
+from tether_ros.core.integrator import IntegratorSettings, Stepper, StepStatus, advance
 from tether_ros.core.kinematics import com_position, com_velocity
 from tether_ros.core.model import ActuatorLimits, Configuration, MotorReaction
 from tether_ros.core.rigid import RigidPlant
@@ -161,6 +162,7 @@ def test_commands_beyond_the_actuator_limits_are_refused() -> None:
         ({"rtol": 0.0}, "integrator.rtol"),
         ({"atol": math.nan}, "integrator.atol"),
         ({"max_step": -1.0}, "integrator.max_step"),
+        ({"max_steps": 0}, "integrator.max_steps"),
     ],
 )
 def test_bad_integrator_settings_raise_naming_the_setting(changes: dict[str, object], parameter: str) -> None:
@@ -194,3 +196,34 @@ def test_a_solver_failure_raises_with_the_time_it_reached() -> None:
     with pytest.raises(IntegrationFailedError) as error:
         advance(RigidPlant(cartmell_config()), falling, Controls(), 3000.0)
     assert 900.0 < error.value.time < 1100.0
+    assert isinstance(error.value.state, MotionState)
+    assert error.value.state.time == error.value.time  # the last state the solver accepted, to end a run at
+
+
+def test_a_control_step_past_its_step_budget_fails_where_it_got_to_saying_what_to_change() -> None:
+    settings = IntegratorSettings(max_steps=5)
+    plant = RigidPlant(cartmell_config())
+    needed = advance(plant, s4_state(), Controls(), 1000.0).steps
+    assert needed > 5  # the step needs more than the budget allows
+    with pytest.raises(IntegrationBudgetError) as error:
+        advance(plant, s4_state(), Controls(), 1000.0, settings=settings)
+    assert 0.0 < error.value.time < 1000.0
+    assert isinstance(error.value.state, MotionState)
+    assert error.value.state.time == error.value.time
+    for words in ("DOP853 took 5 steps (integrator.max_steps)", "from t = 0.0 s", "Radau or BDF"):
+        assert words in str(error.value)
+
+
+def test_the_step_budget_is_each_control_step_s_not_the_whole_run_s() -> None:
+    """A carried leg takes many control steps: each gets the whole budget afresh."""
+    plant = RigidPlant(cartmell_config())
+    unbounded: Stepper[MotionState] = Stepper(IntegratorSettings(), 100.0, 1000.0)
+    first_step = unbounded.step(plant, s4_state(), Controls(), 100.0).steps
+    budget = first_step + 2
+    stepper: Stepper[MotionState] = Stepper(IntegratorSettings(max_steps=budget), 100.0, 1000.0)
+    state, taken = s4_state(), 0
+    for step in range(1, 11):
+        result = stepper.step(plant, state, Controls(), 100.0 * step)
+        assert result.status is StepStatus.COMPLETED
+        state, taken = result.state, taken + result.steps
+    assert taken > budget  # the run as a whole took more than one control step's budget

@@ -10,7 +10,7 @@ import pytest
 from tether_ros.core.build import build_run, event_groups
 from tether_ros.core.run import Run, RunFinishedError, RunStatus, stop_description
 from tether_ros.core.scenario import Scenario, load_scenario
-from tether_ros.core.scenario_sections import Event, Velocity
+from tether_ros.core.scenario_sections import Event, Integrator, Velocity
 from tether_ros.core.state import Controls
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
@@ -94,3 +94,20 @@ def test_reaching_an_end_stop_ends_the_run_exactly_at_the_stop() -> None:
     assert run.status is RunStatus.END_STOP
     assert run.state.z == pytest.approx(2000.0, abs=1e-6)
     assert run.state.time < 400.0
+
+
+def test_a_step_past_the_integrator_s_step_budget_ends_the_run_where_it_got_to_with_what_to_change() -> None:
+    """A control step that needs more solver steps than integrator.max_steps ends the run, as an end stop does."""
+    tight = Integrator(max_steps=3)
+    run = Run(build_run(scenario("s4_spinup_elliptic", duration=100.0, control_step=50.0, integrator=tight)))
+    report = run.advance(Controls())
+    assert run.status is RunStatus.INTEGRATION_FAILED
+    assert report.status is RunStatus.INTEGRATION_FAILED
+    assert run.failure is not None
+    assert 0.0 < run.state.time == run.failure.time < 50.0
+    assert report.outputs.total_energy == pytest.approx(run.outputs().total_energy, rel=0.0)
+    description = stop_description(run)
+    assert description.startswith(f"the integration stopped at t = {run.failure.time:,.6f} s (during step 1): ")
+    assert "DOP853 took 3 steps (integrator.max_steps)" in description
+    with pytest.raises(RunFinishedError):
+        run.advance(Controls())

@@ -51,7 +51,7 @@ def comparable(value: Any) -> Any:
 
 
 PAIRS = [
-    (sections.Integrator, IntegratorSettings, {"method", "rtol", "atol"}),
+    (sections.Integrator, IntegratorSettings, {"method", "rtol", "atol", "max_steps"}),
     (sections.Actuators, model.ActuatorLimits, {"tau_max", "power_max", "force_max", "z_max"}),
     (sections.Controller, control.ControllerConfig, {"modes", "motor_torque", "axial_force", "spin_rate", "on_event"}),
     (sections.SpinRateGains, control.SpinRateGains, {"target_spin_rate", "target_tip_speed", "bandwidth"}),

@@ -115,6 +115,30 @@ def test_an_event_the_core_refuses_ends_a_headless_run_with_the_reason(
     assert reader.topic(topics.STATE.name).message_count == 21
 
 
+def test_a_stiff_lumped_tether_on_an_explicit_method_ends_early_in_seconds_saying_what_to_change(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """F5's near-rigid line on DOP853 would run for days: its first control step runs out of steps instead."""
+    from tether_ros.cli.main import main
+    from tether_ros.core.scenario import scenario_to_yaml
+    from tether_ros.core.scenario_sections import Integrator
+
+    explicit = Integrator(method="DOP853", rtol=1e-8, atol=1e-6, max_steps=200)
+    scenario = shortened("f5_rigid_limit", 100.0).model_copy(update={"integrator": explicit})
+    path = tmp_path / "stiff.yaml"
+    path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
+    status = main(["sim", str(path), "-o", str(tmp_path / "bag"), "--headless", "-q"])
+    assert status == 1
+    stderr = capsys.readouterr().err
+    assert "the run ended early: the integration stopped at t = " in stderr
+    assert "DOP853 took 200 steps (integrator.max_steps) in the control step from t = 0.0 s" in stderr
+    assert "use Radau or BDF" in stderr
+    reader = BagReader(tmp_path / "bag")
+    assert reader.metadata.custom_data["tether_ros.status"] == "integration_failed"
+    states = read_topic(tmp_path / "bag", topics.STATE.name)
+    assert len(states.time_s) == 2  # the initial state and, at the step's boundary, the last one accepted
+
+
 def test_a_lumped_run_writes_its_shape_at_the_start_every_shape_every_steps_at_events_and_at_the_end(
     tmp_path: Path,
 ) -> None:

@@ -170,7 +170,9 @@ def build_run(scenario: schema.Scenario, source: str = "<scenario>") -> RunSetup
         integrator=_built(
             source,
             "integrator",
-            lambda: IntegratorSettings(method=integrator.method, rtol=integrator.rtol, atol=integrator.atol),
+            lambda: IntegratorSettings(
+                method=integrator.method, rtol=integrator.rtol, atol=integrator.atol, max_steps=integrator.max_steps
+            ),
         ),
         controller=_built(source, "controller", lambda: build_controller(scenario)),
         settings=build_settings(scenario),

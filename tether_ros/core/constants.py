@@ -17,5 +17,12 @@ SUN_DESIGN_SPEED_FACTOR = 1.08
 QUADRATURE_POINTS = 48
 """Gauss-Legendre nodes per interval for line-density integrals (exact to rounding here)."""
 
+DEFAULT_MAX_STEPS = 20_000
+"""Solver steps one control step may take (``integrator.max_steps``), as CVODE's ``mxstep`` bounds a call.
+
+Without a bound a scenario too stiff for its method (a stiff lumped tether on an explicit method) runs
+for days and looks hung; with it, such a step fails in seconds, saying what to change. The shipped
+scenarios take at most about 400 a control step (demo_flexible on DOP853 at 1e-10, 5 s steps)."""
+
 NANOSECONDS_PER_SECOND = 1_000_000_000
 """Simulation time is kept in whole nanoseconds (stamps, the run's clock, bag log times): the one factor."""

@@ -41,11 +41,21 @@ class TriggerParameterError(ParameterError):
 
 
 class IntegrationFailedError(CoreError, RuntimeError):
-    """The ODE solver gave up; its message and the time it reached are kept."""
+    """The ODE solver gave up; its message, the time it reached and the state there (when known) are kept.
 
-    def __init__(self, message: str, time: float) -> None:
+    ``state`` is the plant's state at ``time``, the last one the solver accepted, so that a run can end there
+    as it ends at an end stop (:class:`~tether_ros.core.run.Run`).
+    """
+
+    def __init__(self, message: str, time: float, state: object = None) -> None:
         self.time = time
+        self.reason = message
+        self.state = state
         super().__init__(f"integration failed at t = {time} s: {message}")
+
+
+class IntegrationBudgetError(IntegrationFailedError):
+    """A control step took more solver steps than ``integrator.max_steps`` allows: too stiff for the method."""
 
 
 class EventRefusedError(CoreError, ValueError):

@@ -31,8 +31,14 @@ from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
 from scipy.optimize import brentq
 
 from tether_ros.core.checks import require_finite, require_positive
+from tether_ros.core.constants import DEFAULT_MAX_STEPS
 from tether_ros.core.enumerations import IntegratorMethod
-from tether_ros.core.errors import IntegrationFailedError, IntegratorSettingsError, StateValueError
+from tether_ros.core.errors import (
+    IntegrationBudgetError,
+    IntegrationFailedError,
+    IntegratorSettingsError,
+    StateValueError,
+)
 from tether_ros.core.plant import EndStop, JacobianPlant, Plant, StateLayout, StateT
 from tether_ros.core.state import Controls
 from tether_ros.core.tether import FloatArray
@@ -70,6 +76,8 @@ class IntegratorSettings:
     """s, largest integrator step."""
     component_atol: Mapping[str, float] = field(default_factory=dict, hash=False)
     """Absolute tolerances of single components, by their names in the plant's layout."""
+    max_steps: int = DEFAULT_MAX_STEPS
+    """Solver steps one control step may take; past them the step fails (:class:`StepBudget`)."""
 
     def __post_init__(self) -> None:
         require_positive("integrator.rtol", self.rtol, IntegratorSettingsError)
@@ -80,6 +88,8 @@ class IntegratorSettings:
             require_positive(f"integrator.component_atol.{name}", value, IntegratorSettingsError)
         if not self.max_step > 0.0:
             raise IntegratorSettingsError("integrator.max_step", self.max_step, "must be > 0 (inf for unlimited)")
+        if not self.max_steps >= 1:
+            raise IntegratorSettingsError("integrator.max_steps", self.max_steps, "must be at least 1")
 
     def absolute_tolerance(self, layout: StateLayout[Any]) -> float | FloatArray:
         """``atol`` for the solver: the scalar, or one per component of ``layout`` when some differ.
@@ -147,6 +157,33 @@ class _Counters:
         self.steps += other.steps
 
 
+class StepBudget:
+    """The solver steps one control step may still take (``IntegratorSettings.max_steps``), over all its legs."""
+
+    def __init__(self, settings: IntegratorSettings, start_s: float) -> None:
+        self.limit = settings.max_steps
+        self.method = settings.method
+        self.start_s = start_s
+        self.taken = 0
+
+    def spend(self) -> bool:
+        """Count one accepted step; False once the control step has taken more than the limit."""
+        self.taken += 1
+        return self.taken <= self.limit
+
+    def exceeded(self, time_s: float, step_s: float | None, state: object) -> IntegrationBudgetError:
+        """The error of a control step that ran out of steps at ``time_s`` (``state``: the plant's state there)."""
+        size = "" if step_s is None else f", its last step {step_s:.3g} s"
+        return IntegrationBudgetError(
+            f"{self.method} took {self.limit:,} steps (integrator.max_steps) in the control step from "
+            f"t = {self.start_s} s and got only to t = {time_s} s{size}: the equations are too stiff for it "
+            f"at this tolerance (a lumped tether's stiff segments or root clamps on an explicit method); use "
+            f"Radau or BDF, a looser rtol, or a larger integrator.max_steps",
+            time_s,
+            state,
+        )
+
+
 EventFunction = Callable[[float, FloatArray], float]
 
 
@@ -206,8 +243,11 @@ class Leg(Generic[StateT]):
         max_step: float = math.inf,
         first_step: float | None = None,
         triggers: Sequence[RootTrigger] = (),
+        budget: StepBudget | None = None,
     ) -> None:
         self.plant = plant
+        self.budget = budget if budget is not None else StepBudget(settings, state.time)
+        """The steps left to the control step this leg integrates (the Stepper renews it at each one)."""
         self.controls = controls
         self.triggers = tuple(triggers)
         layout = plant.layout
@@ -264,7 +304,9 @@ class Leg(Generic[StateT]):
         t_before = float(solver.t)
         message = solver.step()
         if solver.status == "failed":
-            raise IntegrationFailedError(str(message), float(solver.t))
+            raise IntegrationFailedError(str(message), t_before, self._state(t_before, solver.y))
+        if not self.budget.spend():
+            raise self.budget.exceeded(float(solver.t), self.step_size, self._state(float(solver.t), solver.y))
         self.steps += 1
         self._dense = None
         t_after = float(solver.t)
@@ -346,18 +388,21 @@ def advance(
     settings: IntegratorSettings | None = None,
     triggers: Sequence[Trigger] = (),
     sample_times: Sequence[float] = (),
+    budget: StepBudget | None = None,
 ) -> StepResult[StateT]:
     """Integrate one control step of length ``dt`` with ``controls`` held, with fresh located legs.
 
     Stops early, exactly at the instant, at an end stop (status END_STOP) or at the first trigger (status
     TRIGGERED; a :class:`TimeTrigger` whose time has come fires without integrating). A new leg starts at
     every arming time of a root trigger inside the step. ``sample_times`` inside the step are returned as
-    ``samples``.
+    ``samples``. ``budget`` is the control step's :class:`StepBudget` (a new one by default); past it an
+    :class:`~tether_ros.core.errors.IntegrationBudgetError` is raised.
     """
     settings = settings or IntegratorSettings()
     require_positive("dt", dt, StateValueError)
     plant.check_controls(state, controls)
     start = state.time
+    budget = budget if budget is not None else StepBudget(settings, start)
     counters = _Counters()
 
     def result(
@@ -385,7 +430,7 @@ def advance(
     leg_start = state
     for leg_end in boundaries:
         armed = [t for t in rooted if arming_time(t) <= leg_start.time]
-        leg = Leg(plant, leg_start, controls, settings, leg_end, triggers=armed)
+        leg = Leg(plant, leg_start, controls, settings, leg_end, triggers=armed, budget=budget)
         hit, sampled = leg.locate([t for t in wanted if leg_start.time < t <= leg_end])
         counters.add(leg.counters)
         samples.extend(sampled)
@@ -413,6 +458,8 @@ class Stepper(Generic[StateT]):
         self.carry = carry
         self.leg: Leg[StateT] | None = None
         """The carried leg, None after a hand-over or where none can be carried."""
+        self.budget = StepBudget(settings, 0.0)
+        """The steps left to the control step being integrated, renewed at each one (not at a resume)."""
 
     def step(
         self,
@@ -431,6 +478,7 @@ class Stepper(Generic[StateT]):
         """
         counters = _Counters()
         if not resume:
+            self.budget = StepBudget(self.settings, state.time)
             carried, spent = self._carry(plant, state, controls, target, triggers, sample_times)
             counters.add(spent)
             if carried is not None:
@@ -445,7 +493,7 @@ class Stepper(Generic[StateT]):
                                   counters.steps, samples=tuple(samples))  # fmt: skip
             inside = [t for t in sample_times if state.time < t < target]
             result = advance(plant, state, controls, max(remaining, TIME_RESOLUTION_S), settings=self.settings,
-                             triggers=triggers, sample_times=inside)  # fmt: skip
+                             triggers=triggers, sample_times=inside, budget=self.budget)  # fmt: skip
             counters.add(_Counters(result.nfev, result.njev, result.nlu, result.steps))
             samples.extend(result.samples)
             if result.status is not StepStatus.COMPLETED:
@@ -481,6 +529,7 @@ class Stepper(Generic[StateT]):
             first_step = None if last_step is None else min(last_step, self.end - state.time)
             leg = Leg(plant, state, controls, self.settings, self.end, max_step=self.control_step,
                       first_step=first_step, triggers=roots)  # fmt: skip
+        leg.budget = self.budget
         before = leg.counters
         reached: list[StateT] = []
         for time in [*(t for t in sample_times if state.time < t < target), target]:

@@ -16,7 +16,7 @@ from typing import Any
 
 from tether_ros.core.constants import NANOSECONDS_PER_SECOND
 from tether_ros.core.control import ControlInputs, ControllerConfig
-from tether_ros.core.errors import CoreError, EventRefusedError
+from tether_ros.core.errors import CoreError, EventRefusedError, IntegrationFailedError
 from tether_ros.core.events import EventReport
 from tether_ros.core.integrator import IntegratorSettings, Stepper, StepStatus
 from tether_ros.core.model import Configuration
@@ -82,6 +82,9 @@ class RunStatus(StrEnum):
     """The facility reached an axial end stop; the simulator never integrates past one."""
     EVENT_REFUSED = "event_refused"
     """An event could not be applied when its trigger came: the run would no longer be the one asked for."""
+    INTEGRATION_FAILED = "integration_failed"
+    """The solver gave up, or took more than ``integrator.max_steps`` steps in one control step: the run
+    ends at the last state it accepted."""
 
 
 class RunFinishedError(CoreError, RuntimeError):
@@ -140,6 +143,8 @@ class Run:
     """+1 (z = +z_max, the end-1 side) or -1 (the end-2 side) once the run ended at an end stop, else 0."""
     refusal: EventRefusal | None = None
     """The event whose refusal ended the run (status EVENT_REFUSED)."""
+    failure: IntegrationFailedError | None = None
+    """What ended the run's integration (status INTEGRATION_FAILED): when, why, and the state there."""
     _stepper: Stepper[Any] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -202,7 +207,14 @@ class Run:
         resume = False
         while True:
             triggers = [group.trigger for group in self.pending]
-            result = self._stepper.step(self.plant, self.state, controls, target_s, triggers, resume=resume)
+            try:
+                result = self._stepper.step(self.plant, self.state, controls, target_s, triggers, resume=resume)
+            except IntegrationFailedError as error:
+                self.failure = error
+                self.status = RunStatus.INTEGRATION_FAILED
+                if error.state is not None:  # the last state the solver accepted: the run ends there
+                    self.state = error.state
+                break
             resume = True
             spent += result.nfev
             self.state = result.state
@@ -241,6 +253,11 @@ def stop_description(run: Run) -> str:
     """What a user reads when ``run`` ended early ('' if it did not): what happened, when, what to change."""
     if run.status is RunStatus.END_STOP:
         return _end_stop_description(run)
+    if run.status is RunStatus.INTEGRATION_FAILED and run.failure is not None:
+        return (
+            f"the integration stopped at t = {run.failure.time:,.6f} s (during step {run.step}): "
+            f"{run.failure.reason}; the run ends at the last state the solver accepted"
+        )
     if run.status is RunStatus.EVENT_REFUSED and run.refusal is not None:
         refusal = run.refusal
         return (

@@ -78,6 +78,8 @@ MIN_ATOL = 1e-20
 and at 1e-200 that scale overflows the error norm on a component that starts at 0 (the work integrals)."""
 MAX_ATOL = 1.0
 """The integrator's absolute tolerance, in SI units of every state component (m, rad, m/s)."""
+MAX_INTEGRATOR_STEPS = 100_000_000
+"""integrator.max_steps: solver steps in one control step, about an hour of a lumped tether's evaluations."""
 MIN_TIME_RATE = 1e-3
 """time.rate (simulated s per wall s) of a paced run: slower, a run of one minute takes 17 hours."""
 MAX_TIME_RATE = 1e9

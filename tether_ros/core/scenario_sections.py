@@ -20,7 +20,7 @@ from pydantic import (
 )
 
 from tether_ros.core import model as core_model
-from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
+from tether_ros.core.constants import DEFAULT_MAX_STEPS, MU_EARTH_PAPERS_M3PS2
 from tether_ros.core.enumerations import (
     VELOCITY_MODES_WITH_VECTOR,
     CompressionName,
@@ -40,6 +40,7 @@ from tether_ros.core.scenario_bounds import (
     MAX_ATOL,
     MAX_DAMPING_RATIO,
     MAX_DENSITY_KGPM3,
+    MAX_INTEGRATOR_STEPS,
     MAX_LENGTH_M,
     MAX_MASS_KG,
     MAX_ORBIT_RADIUS_M,
@@ -481,6 +482,8 @@ class Integrator(Section):
     rtol: Annotated[float, Field(ge=MIN_RTOL, allow_inf_nan=False)] = 1e-10
     """Below 1: the core's rule (:class:`~tether_ros.core.integrator.IntegratorSettings`)."""
     atol: Annotated[float, Field(ge=MIN_ATOL, le=MAX_ATOL, allow_inf_nan=False)] = 1e-12
+    max_steps: Annotated[int, Field(ge=1, le=MAX_INTEGRATOR_STEPS)] = DEFAULT_MAX_STEPS
+    """Solver steps one control step may take; past them the run ends early, saying so (too stiff)."""
 
 
 class Time(Section):

@@ -61,6 +61,7 @@ from tether_ros.runner.protocol import (
     EXIT_END_STOP,
     EXIT_EVENT_REFUSED,
     EXIT_FOREIGN,
+    EXIT_INTEGRATION_FAILED,
     EXIT_OK,
     EXIT_TIMED_OUT,
     PROGRESS_PREFIX,
@@ -76,7 +77,11 @@ _READ_COMMAND = itemgetter(*(_COMMAND_CODEC.index(name) for name in ("step", "mo
 WAIT_REPORT_INTERVAL_S = 5.0
 READ_TOPICS = {topic.name: topic.type_name for topic in (topics.COMMAND, topics.EVENT_REQUESTS)}
 """The topics this node reads, with their types."""
-EARLY_END_EXITS = {RunStatus.END_STOP: EXIT_END_STOP, RunStatus.EVENT_REFUSED: EXIT_EVENT_REFUSED}
+EARLY_END_EXITS = {
+    RunStatus.END_STOP: EXIT_END_STOP,
+    RunStatus.EVENT_REFUSED: EXIT_EVENT_REFUSED,
+    RunStatus.INTEGRATION_FAILED: EXIT_INTEGRATION_FAILED,
+}
 
 PARAMETERS = (
     ("scenario", "path of the scenario YAML (bodies, orbit, duration, control step, events)"),

@@ -23,9 +23,11 @@ EXIT_FOREIGN = 5
 """Another run (or another program) publishes on this run's topics in its ROS domain."""
 EXIT_EVENT_REFUSED = 6
 """An event could not be applied when its trigger came: the run ended early, as the core requires."""
+EXIT_INTEGRATION_FAILED = 7
+"""The solver gave up or ran out of ``integrator.max_steps`` in a control step: the run ended early there."""
 EXIT_INTERRUPTED = 130
 """A signal (Ctrl-C, SIGTERM) stopped the run; ``tether sim``'s status, as a shell's 128 + SIGINT."""
-EARLY_END_STATUSES = (EXIT_END_STOP, EXIT_EVENT_REFUSED)
+EARLY_END_STATUSES = (EXIT_END_STOP, EXIT_EVENT_REFUSED, EXIT_INTEGRATION_FAILED)
 """Statuses of a run the model itself ended early (not a failure of the software)."""
 
 DEFAULT_WAIT_TIMEOUT_S = 60.0

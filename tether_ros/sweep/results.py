@@ -2,7 +2,7 @@
 
 Columns, in order: ``case_index``, ``case_id``, the parameters (by name), ``sample`` (draws only), the
 metrics' columns in the order the metrics are listed, ``status`` (completed, end_stop, event_refused,
-error), ``error`` and ``wall_s``.
+integration_failed, error), ``error`` and ``wall_s``.
 """
 
 from __future__ import annotations
