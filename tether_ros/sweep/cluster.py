@@ -34,12 +34,15 @@ WORKER_CONFIG: dict[str, Any] = {
     "distributed.worker.profile.enabled": False,
     "distributed.worker.memory.monitor-interval": "1s",
     "distributed.admin.system-monitor.interval": "5s",
+    "distributed.admin.tick.interval": "1s",
 }
 """Dask settings of a LocalCluster's workers (and of this process while the cluster lives), quieter than
-Dask's defaults: the statistical profiler samples every thread's stack each 10 ms, and the memory and system
-monitors poll every 100 and 500 ms, each taking the interpreter lock from the run (`make bench`: a case 0.83 s
-inside a default worker, 0.69 s inside these, 0.55 s alone). Workers of an existing cluster take their
-owner's settings (the README shows the variables)."""
+Dask's defaults: the statistical profiler samples every thread's stack each 10 ms, the memory and system
+monitors poll every 100 and 500 ms, and the event loop's tick monitor wakes every 20 ms, each taking the
+interpreter lock from the run (`make bench`: a case 0.83 s inside a default worker, 0.69 s inside these
+without the tick's, 0.55 s alone; with the tick at 1 s, a case of 0.86-1.04 s alone took 0.94-1.05 s inside a
+worker instead of 1.14-1.28 s). Workers of an existing cluster take their owner's settings (the README shows
+the variables)."""
 SCHEDULER_TIMEOUT_S = 30.0
 """s to reach an existing scheduler before giving up (exit 2)."""
 
