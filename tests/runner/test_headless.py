@@ -95,20 +95,26 @@ def test_the_spin_rate_mode_reaches_its_target_within_the_torque_and_power_limit
     assert state.column("spin_rate")[-1] == pytest.approx(target, rel=0.01)
 
 
+def _sim_headless(tmp_path: Path, scenario: Scenario, capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
+    """``tether sim SCENARIO -o tmp_path/bag --headless -q`` in this process: its status and its stderr."""
+    from tether_ros.cli.main import main
+    from tether_ros.core.scenario import scenario_to_yaml
+
+    path = tmp_path / "scenario.yaml"
+    path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
+    status = main(["sim", str(path), "-o", str(tmp_path / "bag"), "--headless", "-q"])
+    return status, capsys.readouterr().err
+
+
 def test_an_event_the_core_refuses_ends_a_headless_run_with_the_reason(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from tether_ros.cli.main import main
-    from tether_ros.core.scenario import scenario_to_yaml
     from tether_ros.core.scenario_sections import Event
 
     too_much = Event(id="huge_loss", kind="loss", end=2, trigger="time", time=20.0, mass=1.0e9)
     scenario = shortened("s6_loss_circular_50", 60.0).model_copy(update={"events": [too_much]})
-    path = tmp_path / "refused.yaml"
-    path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
-    status = main(["sim", str(path), "-o", str(tmp_path / "bag"), "--headless", "-q"])
+    status, stderr = _sim_headless(tmp_path, scenario, capsys)
     assert status == 1
-    stderr = capsys.readouterr().err
     assert "the run ended early: event 'huge_loss' was refused at t = 20.000000 s (during step 20)" in stderr
     reader = BagReader(tmp_path / "bag")
     assert reader.metadata.custom_data["tether_ros.status"] == "event_refused"
@@ -119,17 +125,12 @@ def test_a_stiff_lumped_tether_on_an_explicit_method_ends_early_in_seconds_sayin
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """F5's near-rigid line on DOP853 would run for days: its first control step runs out of steps instead."""
-    from tether_ros.cli.main import main
-    from tether_ros.core.scenario import scenario_to_yaml
     from tether_ros.core.scenario_sections import Integrator
 
     explicit = Integrator(method="DOP853", rtol=1e-8, atol=1e-6, max_steps=200)
     scenario = shortened("f5_rigid_limit", 100.0).model_copy(update={"integrator": explicit})
-    path = tmp_path / "stiff.yaml"
-    path.write_text(scenario_to_yaml(scenario), encoding="utf-8")
-    status = main(["sim", str(path), "-o", str(tmp_path / "bag"), "--headless", "-q"])
+    status, stderr = _sim_headless(tmp_path, scenario, capsys)
     assert status == 1
-    stderr = capsys.readouterr().err
     assert "the run ended early: the integration stopped at t = " in stderr
     assert "DOP853 took 200 steps (integrator.max_steps) in the control step from t = 0.0 s" in stderr
     assert "use Radau or BDF" in stderr
