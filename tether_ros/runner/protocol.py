@@ -42,6 +42,7 @@ PROGRESS_PREFIX = "PROGRESS "
 FOXGLOVE_DEFAULT_PORT = 8765
 """Foxglove's own default for a WebSocket connection."""
 FOXGLOVE_PREFIX = "FOXGLOVE "
+"""foxglove_bridge's ``FOXGLOVE ws://HOST:PORT`` line, once its server listens."""
 MAX_PORT = 65535
 
 
@@ -51,8 +52,6 @@ def port_number(text: str) -> int:
         raise argparse.ArgumentTypeError(f"must be a TCP port from 0 to {MAX_PORT}, got {text}")
     return int(text)
 
-
-"""foxglove_bridge's ``FOXGLOVE ws://HOST:PORT`` line, once its server listens."""
 
 SUBSCRIBERS_SEPARATOR = "="
 """``TOPIC=N`` entries of the dynamics node's ``subscribers`` parameter."""
