@@ -71,6 +71,26 @@ def test_an_event_the_core_refuses_ends_a_dds_run_with_the_reason(
     assert len(read_topic(tmp_path / "bag", topics.STATE.name)) == 21
 
 
+def test_a_control_step_past_the_step_budget_ends_a_dds_run_with_an_integration_error_on_diagnostics(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    def stiff_on_dop853(document: dict[str, Any]) -> None:
+        document["duration"] = 100.0
+        document["integrator"] = {"method": "DOP853", "rtol": 1e-8, "atol": 1e-6, "max_steps": 200}
+
+    scenario = scenario_variant(tmp_path, "f5_rigid_limit", "stiff.yaml", stiff_on_dop853)
+    result = tether("sim", str(scenario), "-o", str(tmp_path / "bag"), "-q", environment=ros_environment)
+    assert result.returncode == 1
+    assert "the run ended early: the integration stopped at t = " in result.stderr
+    assert "DOP853 took 200 steps (integrator.max_steps)" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert len(read_topic(tmp_path / "bag", topics.STATE.name)) == 2
+    summary = tether("bag", "summary", str(tmp_path / "bag"), environment=ros_environment)
+    assert summary.returncode == 0, summary.stderr
+    assert "dynamics_node: integration" in summary.stdout
+    assert "ERROR" in summary.stdout
+
+
 def test_ctrl_c_stops_the_run_with_one_line_and_the_bag_closed(tmp_path: Path, ros_environment: dict[str, str]) -> None:
     scenario = short_scenario(tmp_path, duration_s=3000.0)
     runner = start_tether("sim", str(scenario), "-o", str(tmp_path / "bag"), environment=ros_environment,

@@ -77,6 +77,8 @@ _READ_COMMAND = itemgetter(*(_COMMAND_CODEC.index(name) for name in ("step", "mo
 WAIT_REPORT_INTERVAL_S = 5.0
 READ_TOPICS = {topic.name: topic.type_name for topic in (topics.COMMAND, topics.EVENT_REQUESTS)}
 """The topics this node reads, with their types."""
+EARLY_END_CHECKS = {RunStatus.END_STOP: "end_stop", RunStatus.INTEGRATION_FAILED: "integration"}
+"""The /diagnostics check that reports, as an ERROR with the reason, a run ended early this way."""
 EARLY_END_EXITS = {
     RunStatus.END_STOP: EXIT_END_STOP,
     RunStatus.EVENT_REFUSED: EXIT_EVENT_REFUSED,
@@ -367,8 +369,9 @@ class DynamicsNode(Node):
 
     def finish(self) -> None:
         loop_wall = time.monotonic() - self.started_wall
-        if self.run.status is RunStatus.END_STOP:
-            self.publish_diagnostics([health.status(NODE_NAME, "end_stop", 2, stop_description(self.run))])
+        check = EARLY_END_CHECKS.get(self.run.status)
+        if check is not None:
+            self.publish_diagnostics([health.status(NODE_NAME, check, 2, stop_description(self.run))])
         self.diagnostics.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S))
         for name, publisher in self.publishers_by_topic.items():
             if not publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S)):
