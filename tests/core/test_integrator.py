@@ -212,6 +212,8 @@ def test_a_control_step_past_its_step_budget_fails_where_it_got_to_saying_what_t
     assert error.value.state.time == error.value.time
     for words in ("DOP853 took 5 steps (integrator.max_steps)", "from t = 0.0 s", "Radau or BDF"):
         assert words in str(error.value)
+    with pytest.raises(IntegrationBudgetError, match="Radau took 2 steps .* loosen rtol or atol, or raise"):
+        advance(plant, s4_state(), Controls(), 1000.0, settings=IntegratorSettings(method="Radau", max_steps=2))
 
 
 def test_the_step_budget_is_each_control_step_s_not_the_whole_run_s() -> None:

@@ -55,6 +55,8 @@ SOLVERS: dict[IntegratorMethod, type[OdeSolver]] = {
 """The integrator methods: scipy's solver class for each name of :data:`INTEGRATOR_METHODS`."""
 JACOBIAN_METHODS: frozenset[IntegratorMethod] = frozenset({"Radau", "BDF"})
 """The methods that take a plant's Jacobian (:class:`~tether_ros.core.plant.JacobianPlant`), dense or sparse."""
+STIFF_METHODS: frozenset[IntegratorMethod] = JACOBIAN_METHODS | {"LSODA"}
+"""The methods that cope with stiff equations (LSODA switches to BDF when it finds them stiff)."""
 
 EVENT_TOLERANCE = 4.0 * float(np.finfo(float).eps)
 """brentq's xtol and rtol on an event root: solve_ivp's, so located events agree with it to the bit."""
@@ -174,11 +176,16 @@ class StepBudget:
     def exceeded(self, time_s: float, step_s: float | None, state: object) -> IntegrationBudgetError:
         """The error of a control step that ran out of steps at ``time_s`` (``state``: the plant's state there)."""
         size = "" if step_s is None else f", its last step {step_s:.3g} s"
+        if self.method in STIFF_METHODS:
+            advice = "the solution changes too fast for this tolerance; loosen rtol or atol"
+        else:
+            advice = (
+                "the equations are too stiff for an explicit method (a lumped tether's stiff segments or root "
+                "clamps); use Radau or BDF (docs/flexible.md section 7), a looser rtol"
+            )
         return IntegrationBudgetError(
             f"{self.method} took {self.limit:,} steps (integrator.max_steps) in the control step from "
-            f"t = {self.start_s} s and got only to t = {time_s} s{size}: the equations are too stiff for it "
-            f"at this tolerance (a lumped tether's stiff segments or root clamps on an explicit method); use "
-            f"Radau or BDF, a looser rtol, or a larger integrator.max_steps",
+            f"t = {self.start_s} s and got only to t = {time_s} s{size}: {advice}, or raise integrator.max_steps",
             time_s,
             state,
         )
