@@ -16,14 +16,15 @@ from tether_ros.core.state import Controls
 from tether_ros.nodes import dynamics_node
 
 _integrate = Run.advance
-_first_reports: dict[int, StepReport] = {}
+_first: list[StepReport] = []
+"""The first step's report (the node runs one Run)."""
 
 
 def advance_without_physics(run: Run, controls: Controls) -> StepReport:
-    first = _first_reports.get(id(run))
-    if first is None:
-        first = _first_reports[id(run)] = _integrate(run, controls)
-        return first
+    if not _first:
+        _first.append(_integrate(run, controls))
+        return _first[0]
+    first = _first[0]
     run.controls = controls
     run.step += 1
     if run.step >= run.step_count:
