@@ -75,3 +75,30 @@ def test_a_sever_is_triggered_like_any_event_and_its_body_flies_on_released(tmp_
     state = read_topic(tmp_path / "run", topics.STATE, ["end1_stretched_length", "end1_mass"])
     assert float(state.column("end1_stretched_length")[-1]) == pytest.approx(0.4 * scenario.tether.half_length)
     assert float(state.column("end1_mass")[-1]) == 0.0
+
+
+@pytest.fixture(scope="module")
+def lumped_cut_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("f8_spinning_cut") / "run"
+    run_headless(load_scenario(REPO_ROOT / "scenarios" / "f8_spinning_cut.yaml"), path)
+    return path
+
+
+def test_a_lumped_cut_s_reports_say_what_flew_off_and_its_broken_segment_carries_nothing(lumped_cut_bag: Path) -> None:
+    """f8_spinning_cut: end 1's sub-span of 10 segments cut at u = 0.5, its 6th segment (index 15) broken."""
+    text = summarise(lumped_cut_bag)
+    assert "sever    cut" in text
+    assert "cut off at t = 1.000 s: the 4,500.0 m beyond u = 0.5 of end 1's sub-span with its end body" in text
+    released = read_topic(lumped_cut_bag, topics.RELEASED)
+    assert set(released.column("id")) == {"cut.end1"}
+    assert float(released.column("length")[0]) == pytest.approx(4500.0, rel=1e-12)
+    events = read_topic(lumped_cut_bag, topics.EVENTS)
+    assert -float(events.column("mass_change")[0]) == pytest.approx(float(released.column("mass")[0]), rel=1e-15)
+    assert float(events.column("energy_dissipated")[0]) > 0.0  # the broken segment's strain energy
+    shape = read_topic(lumped_cut_bag, topics.SHAPE)
+    tensions = shape.column("tensions")
+    times = shape.column("header.stamp.sec") + 1e-9 * shape.column("header.stamp.nanosec")
+    after = [row for row, time in zip(tensions, times, strict=True) if time > 1.0]
+    assert after
+    assert all(row[15] == 0.0 for row in after)
+    assert any(max(row[16:]) > 0.0 for row in after)  # the free chain has its own tensions

@@ -40,11 +40,11 @@ def test_a_scenario_event_becomes_the_typed_event_of_its_kind_carrying_its_code(
     assert core.end == 2
 
 
-def test_the_rigid_model_applies_every_kind_and_the_lumped_one_all_but_sever() -> None:
+def test_the_rigid_and_the_lumped_model_apply_every_kind() -> None:
     rigid = build_run(load_scenario(SCENARIOS / "s7_capture_ideal.yaml")).plant
     lumped = build_run(load_scenario(SCENARIOS / "f6_capture_shock.yaml")).plant
     assert rigid.event_kinds == EVENT_KINDS
-    assert lumped.event_kinds == tuple(kind for kind in EVENT_KINDS if kind != "sever")
+    assert lumped.event_kinds == EVENT_KINDS
 
 
 def test_a_plant_without_an_impulse_for_a_kind_refuses_it_naming_the_event_and_the_model() -> None:
@@ -74,16 +74,13 @@ def test_a_scenario_with_an_event_its_model_cannot_apply_is_refused_when_its_run
     with pytest.raises(ScenarioError) as refused:
         build_run(scenario, "f6.yaml")
     assert str(refused.value) == (
-        f"f6.yaml: events[{first.id}].kind: the lumped model cannot apply a capture event (it applies loss, release)"
+        f"f6.yaml: events[{first.id}].kind: the lumped model cannot apply a capture event (it applies loss, release, "
+        "sever)"
     )
 
 
-def test_a_lumped_scenario_with_a_sever_is_refused_when_its_run_is_built_naming_the_model() -> None:
-    """The lumped model's cut (a free chain) is not built yet: refused at load, not mid-run."""
+def test_a_lumped_scenario_with_a_sever_builds_its_run() -> None:
+    """The lumped model's cut (a free chain, issue 27) is applied like the rigid one's, no longer refused."""
     scenario = load_scenario(SCENARIOS / "f6_capture_shock.yaml")
     cut = Event.model_validate({"id": "cut", "kind": "sever", "end": 1, "at": 0.5, "time": 1.0})
-    with pytest.raises(ScenarioError) as refused:
-        build_run(scenario.model_copy(update={"events": [cut]}), "f6.yaml")
-    assert str(refused.value) == (
-        "f6.yaml: events[cut].kind: the lumped model cannot apply a sever event (it applies capture, loss, release)"
-    )
+    assert [group.id for group in build_run(scenario.model_copy(update={"events": [cut]}), "f6.yaml").events] == ["cut"]

@@ -5,6 +5,12 @@ facility (``0``, point ``N``) to end 1's tip (``+l``); segment ``k`` joins point
 segment's mass (the integral of the line density over it) goes half to each of its points; the facility
 point carries the facility, the outrigger's translational mass and the root halves of both root segments;
 each tip point carries its end body.
+
+A cut (a ``sever``, :mod:`~tether_ros.core.lumped.sever`) leaves the points and their masses as they were and
+breaks one segment: its stiffness and damping are 0 from then on, so its tension is exactly 0 both ways and its
+Jacobian entries too, and the points outboard of it fly on as a free chain beside the tether, integrated in the
+same vector (the layout and its band do not change). The tether is then the points between the innermost
+breaks (:attr:`Chain.attached`); a root segment's break also lets go of its clamp.
 """
 
 from __future__ import annotations
@@ -16,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tether_ros.core.lumped.settings import LumpedParameterError, LumpedSettings
-from tether_ros.core.physics.model import Configuration, MotorReaction
+from tether_ros.core.physics.model import Configuration, EndBody, MotorReaction
 from tether_ros.core.physics.tether import line_moments
 from tether_ros.core.records.arrays import FloatArray
 
@@ -78,6 +84,16 @@ class OutriggerPoints:
 
 
 @dataclass(frozen=True)
+class Cut:
+    """A broken segment: its index in point order, the end whose sub-span it cut, and the end body that left
+    with the chain outboard of it (it stays on the tip point it sat on)."""
+
+    segment: int
+    end: int
+    body: EndBody
+
+
+@dataclass(frozen=True)
 class Chain:
     """Point masses, segments, clamp, rotor and outrigger of one configuration; arrays in point order."""
 
@@ -113,6 +129,10 @@ class Chain:
     """m^3/s^2."""
     reaction: MotorReaction
     outrigger: OutriggerPoints | None
+    broken: tuple[int, ...] = ()
+    """The broken segments (cuts), in the order they broke."""
+    tips: tuple[int, int] = (-1, -1)
+    """End 1's and end 2's tip points: the outermost points still joined to the facility (2N and 0 uncut)."""
 
     @property
     def facility_index(self) -> int:
@@ -126,8 +146,44 @@ class Chain:
 
     @property
     def tip_indices(self) -> dict[int, int]:
-        """End (1 or 2) to its tip point."""
-        return {1: 2 * self.segments_per_span, 2: 0}
+        """End (1 or 2) to its tip point (the facility's, N, after a cut at that end's root)."""
+        return {1: self.tips[0], 2: self.tips[1]}
+
+    @property
+    def attached(self) -> slice:
+        """The points of the tether (joined to the facility): all of them but the free chains' after a cut."""
+        return slice(self.tips[1], self.tips[0] + 1)
+
+    @property
+    def attached_segments(self) -> slice:
+        """The segments of the tether, between its points (:attr:`attached`)."""
+        return slice(self.tips[1], self.tips[0])
+
+    @property
+    def clamped(self) -> tuple[tuple[float, int], ...]:
+        """(side, root node) of each root clamp still holding a segment: end 1's (+1), then end 2's (-1)."""
+        facility = self.facility_index
+        return tuple(
+            (side, node) for side, node, end in ((1.0, facility + 1, 0), (-1.0, facility - 1, 1))
+            if self.tips[end] != facility
+        )  # fmt: skip
+
+    @property
+    def chord(self) -> tuple[int, float]:
+        """(point, sign) of the chord that gives the tether's ``psi``: +1 towards end 1's tip; after a cut of end
+        1's sub-span at its root, -1 towards end 2's tip (the same line, turned half a turn)."""
+        if self.tips[0] != self.facility_index:
+            return self.tips[0], 1.0
+        return self.tips[1], -1.0
+
+    def free_chains(self) -> tuple[tuple[int, int], ...]:
+        """The points ``(first, last)`` of each free chain (cut off the tether), end 2's side first."""
+        cuts = sorted(self.broken)
+        ends = [0, *(segment + 1 for segment in cuts)]
+        lasts = [*cuts, self.point_count - 1]
+        return tuple(
+            (first, last) for first, last in zip(ends, lasts, strict=True) if not first <= self.facility_index <= last
+        )
 
     @property
     def root_segments(self) -> dict[int, int]:
@@ -135,13 +191,17 @@ class Chain:
         return {1: self.segments_per_span, 2: self.segments_per_span - 1}
 
     def span_segments(self, end: int) -> slice:
-        """The segments of the sub-span to ``end``."""
+        """The segments of the sub-span to ``end`` (up to its tip: what a cut left of it)."""
         count = self.segments_per_span
-        return slice(count, 2 * count) if end == 1 else slice(0, count)
+        return slice(count, self.tips[0]) if end == 1 else slice(self.tips[1], count)
 
     @classmethod
-    def of(cls, configuration: Configuration, settings: LumpedSettings) -> Chain:
-        """The lumping of ``configuration``; refuses what the model cannot lump (naming the scenario key)."""
+    def of(cls, configuration: Configuration, settings: LumpedSettings, cuts: tuple[Cut, ...] = ()) -> Chain:
+        """The lumping of ``configuration``; refuses what the model cannot lump (naming the scenario key).
+
+        ``cuts``: the segments broken so far, in order; each cut's departed end body stays on the tip point it
+        sat on, and ``configuration``'s end bodies sit on the tips the cuts left.
+        """
         model = configuration.model
         rotor_inertia = model.facility.spin_inertia
         if rotor_inertia <= 0.0:
@@ -163,8 +223,16 @@ class Chain:
         points = np.zeros(2 * count + 1)
         points[:-1] += 0.5 * masses
         points[1:] += 0.5 * masses
-        points[0] += configuration.end2.mass
-        points[-1] += configuration.end1.mass
+        tips = [2 * count, 0]
+        if not cuts:
+            points[0] += configuration.end2.mass
+            points[-1] += configuration.end1.mass
+        else:
+            for cut in cuts:
+                points[tips[cut.end - 1]] += cut.body.mass
+                tips[cut.end - 1] = cut.segment if cut.end == 1 else cut.segment + 1
+            points[tips[1]] += configuration.end2.mass
+            points[tips[0]] += configuration.end1.mass
         own_facility = float(points[count]) + model.facility.mass
         outrigger = None
         points[count] = own_facility
@@ -180,6 +248,10 @@ class Chain:
         if c_root is None:
             root_node_mass = float(min(points[count - 1], points[count + 1]))
             c_root = default_root_damping(k_root, rotor_inertia, root_node_mass, rest)
+        broken = tuple(cut.segment for cut in cuts)
+        if broken:  # after the defaults, which are the whole line's
+            stiffness[list(broken)] = 0.0
+            damping[list(broken)] = 0.0
         for array in (edges, points, masses, areas, stiffness, damping):
             array.flags.writeable = False
         return cls(
@@ -200,6 +272,8 @@ class Chain:
             mu=model.earth.mu,
             reaction=model.motor_reaction,
             outrigger=outrigger,
+            broken=broken,
+            tips=(tips[0], tips[1]),
         )
 
 

@@ -1,4 +1,8 @@
-"""Invariants of the lumped model: energies (elastic included) and angular momentum about Earth's centre."""
+"""Invariants of the lumped model: energies (elastic included) and angular momentum about Earth's centre.
+
+Of the tether (the points joined to the facility, ``Chain.attached``): a free chain cut off by a ``sever`` is
+summed apart (:mod:`~tether_ros.core.lumped.pieces`).
+"""
 
 from __future__ import annotations
 
@@ -14,8 +18,9 @@ from tether_ros.core.lumped.layout import LumpedState
 
 def kinetic_energy(chain: Chain, state: LumpedState) -> float:
     """J, of the points, the rotor and the outrigger's rotation."""
-    velocities = state.velocities
-    energy = float(chain.point_masses @ (velocities[:, 0] ** 2 + velocities[:, 1] ** 2))
+    attached = chain.attached
+    velocities = state.velocities[attached]
+    energy = float(chain.point_masses[attached] @ (velocities[:, 0] ** 2 + velocities[:, 1] ** 2))
     energy += chain.rotor_inertia * state.rotor_rate**2
     if chain.outrigger is not None:
         energy += chain.outrigger.inertia * state.outrigger_rate**2
@@ -24,12 +29,13 @@ def kinetic_energy(chain: Chain, state: LumpedState) -> float:
 
 def gravity_energy(chain: Chain, state: LumpedState) -> float:
     """J, point-mass gravity of every point and of the outrigger's points."""
-    positions = state.positions
+    attached = chain.attached
+    positions = state.positions[attached]
     masses = chain.point_masses.copy()
     outrigger = chain.outrigger
     if outrigger is not None:
         masses[chain.facility_index] = chain.own_facility_mass
-    energy = float(masses @ (1.0 / np.sqrt(positions[:, 0] ** 2 + positions[:, 1] ** 2)))
+    energy = float(masses[attached] @ (1.0 / np.sqrt(positions[:, 0] ** 2 + positions[:, 1] ** 2)))
     if outrigger is not None:
         along = np.array([math.cos(state.outrigger_angle), math.sin(state.outrigger_angle)])
         points = state.facility_position + outrigger.offsets[:, None] * along
@@ -40,16 +46,16 @@ def gravity_energy(chain: Chain, state: LumpedState) -> float:
 def segment_elastic_energy(chain: Chain, state: LumpedState) -> float:
     """J, strain energy of the taut segments, ``EA (L - L0)^2 / (2 L0)``."""
     parts = segments(chain, state.offsets, state.offset_rates)
-    stretch = np.maximum(parts.lengths - chain.rest_length, 0.0)
-    return 0.5 * float(chain.segment_stiffness @ (stretch * stretch))
+    attached = chain.attached_segments
+    stretch = np.maximum(parts.lengths[attached] - chain.rest_length, 0.0)
+    return 0.5 * float(chain.segment_stiffness[attached] @ (stretch * stretch))
 
 
 def clamp_elastic_energy(chain: Chain, state: LumpedState) -> float:
     """J, of both root clamps, ``k_root delta^2 g / 2`` each (:func:`~tether_ros.core.lumped.forces.clamp`)."""
     rotor = (math.cos(state.rotor_angle), math.sin(state.rotor_angle))
     energy = 0.0
-    for end, side in ((1, 1.0), (2, -1.0)):
-        node = chain.facility_index + (1 if end == 1 else -1)
+    for side, node in chain.clamped:
         energy += clamp(chain, side, state.offsets[node], state.offset_rates[node], rotor, state.rotor_rate).energy
     return energy
 
@@ -66,8 +72,11 @@ def potential_energy(chain: Chain, state: LumpedState) -> float:
 
 def angular_momentum(chain: Chain, state: LumpedState) -> float:
     """kg m^2/s about Earth's centre: the points' orbital moments, the rotor's and the outrigger's spin."""
-    positions, velocities = state.positions, state.velocities
-    moment = float(chain.point_masses @ (positions[:, 0] * velocities[:, 1] - positions[:, 1] * velocities[:, 0]))
+    attached = chain.attached
+    positions, velocities = state.positions[attached], state.velocities[attached]
+    moment = float(
+        chain.point_masses[attached] @ (positions[:, 0] * velocities[:, 1] - positions[:, 1] * velocities[:, 0])
+    )
     moment += chain.rotor_inertia * state.rotor_rate
     if chain.outrigger is not None:
         moment += chain.outrigger.inertia * state.outrigger_rate

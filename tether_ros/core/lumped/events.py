@@ -1,4 +1,4 @@
-"""Payload events on a lumped tether (docs/flexible.md section 3): at the tip node only.
+"""Payload events on a lumped tether (docs/flexible.md section 3): at the tip node only (a cut: ``sever.py``).
 
 A capture is perfectly plastic between the tip node and the payload, ``m+ v+ = m- v- + m_p v_p``; the rest
 of the tether learns of it through the tension wave. It conserves linear and angular momentum exactly (one
@@ -23,7 +23,16 @@ from tether_ros.core.errors import EventRefusedError
 from tether_ros.core.lumped.chain import Chain
 from tether_ros.core.lumped.kinematics import chord, com_vectors, end_vectors
 from tether_ros.core.lumped.layout import LumpedState
-from tether_ros.core.physics.event_specs import Capture, EventKind, Release, carrying, check_distinct_ends, lighter
+from tether_ros.core.lumped.sever import check_end_joined, sever_outcome
+from tether_ros.core.physics.event_specs import (
+    Capture,
+    EventKind,
+    Release,
+    Sever,
+    carrying,
+    check_distinct_ends,
+    lighter,
+)
 from tether_ros.core.physics.model import Configuration
 from tether_ros.core.physics.released import ReleasedBody
 from tether_ros.core.physics.velocities import payload_velocity_at
@@ -87,6 +96,7 @@ def apply_captures(
     sense = orbit_sense(state)
     dissipated = 0.0
     for capture in captures:
+        check_end_joined(chain, capture.end)
         bodies[capture.end] = carrying(bodies[capture.end], capture)
         position, velocity = end_vectors(chain, state, capture.end)
         arriving = payload_velocity_at(capture.velocity, position, velocity, state.facility_velocity, sense, chain.mu)
@@ -112,6 +122,7 @@ def apply_releases(
     departing = []
     rates = state.offset_rates
     for release in releases:
+        check_end_joined(chain, release.end)
         body = bodies[release.end]
         removed = release.removed_mass(body)
         position, velocity = end_vectors(chain, state, release.end)
@@ -174,5 +185,6 @@ def release_outcome(
 LUMPED_EVENTS: dict[type, Callable[[LumpedPlant, LumpedState, Sequence[Any], str], Outcome[LumpedState]]] = {
     Capture: capture_outcome,
     Release: release_outcome,
+    Sever: sever_outcome,
 }
 """The lumped model's impulse for each typed event it applies (``LumpedPlant.apply``), by its class."""

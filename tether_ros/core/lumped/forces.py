@@ -116,10 +116,10 @@ class LumpedEquations:
         self._motor_work = layout.index("motor_work")
         self._axial_work = layout.index("axial_work")
         self._dissipated = layout.index("dissipated_energy")
-        self._tip = chain.tip_indices[1]
+        self._tip = chain.chord[0]
         self._smallest_chord_squared = (CHORD_FLOOR * chain.rest_length) ** 2
-        self._clamped = ((1.0, self._facility + 1), (-1.0, self._facility - 1))
-        """(side, root node) of each clamp: end 1's, then end 2's."""
+        self._clamped = chain.clamped
+        """(side, root node) of each clamp: end 1's, then end 2's (a root segment cut off lets go of its clamp)."""
         outrigger = chain.outrigger
         self._rigger = (
             None if outrigger is None else (chain.mu * outrigger.masses, outrigger.offsets, outrigger.inertia)
@@ -253,8 +253,9 @@ class LumpedEquations:
         offset_rates: ComplexArray,
         rates: tuple[float, float, float],
     ) -> None:
-        """The rates of the integrated angles and works into ``derivative``: theta, the chord angle to end 1's
-        tip, the motor's and the axial drive's work; ``rates`` are theta', the rotor's and the outrigger's."""
+        """The rates of the integrated angles and works into ``derivative``: theta, the chord angle (to end 1's
+        tip, :attr:`Chain.chord`), the motor's and the axial drive's work; ``rates`` are theta', the rotor's and
+        the outrigger's."""
         theta_rate, rotor_rate, outrigger_rate = rates
         derivative[self._theta] = theta_rate
         tip, tip_rate = complex(offsets[self._tip]), complex(offset_rates[self._tip])

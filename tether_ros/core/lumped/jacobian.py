@@ -118,7 +118,7 @@ class LumpedJacobian:
             for is_position, (which, coefficients) in segment_terms.items()
         )
         # Clamps: the node's and the facility's rows, over the node's position and rate and the rotor.
-        self._clamp_nodes = ((1.0, facility + 1), (-1.0, facility - 1))
+        self._clamp_nodes = chain.clamped
         for _, node in self._clamp_nodes:
             clamp_columns = np.array([*indices.positions[node], *indices.velocities[node], rotor_angle, rotor_rate])
             for point in (node, facility):

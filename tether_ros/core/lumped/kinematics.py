@@ -50,7 +50,7 @@ def facility_polar(state: LumpedState) -> PolarState:
 
 @dataclass(frozen=True)
 class Chord:
-    """The chord from the facility to end 1's tip node: the lumped tether's ``psi``."""
+    """The chord from the facility to end 1's tip node (:attr:`Chain.chord`): the lumped tether's ``psi``."""
 
     phi: float
     """rad, inertial angle (on the integrated chord angle's branch)."""
@@ -61,10 +61,10 @@ class Chord:
 
 
 def chord(chain: Chain, state: LumpedState) -> Chord:
-    """The chord to end 1's tip node."""
-    tip = chain.tip_indices[1]
-    x, y = (float(value) for value in state.offsets[tip])
-    vx, vy = (float(value) for value in state.offset_rates[tip])
+    """The chord to end 1's tip node (after a cut at end 1's root, from end 2's tip node through the facility)."""
+    tip, sign = chain.chord
+    x, y = (sign * float(value) for value in state.offsets[tip])
+    vx, vy = (sign * float(value) for value in state.offset_rates[tip])
     length_squared = x * x + y * y
     return Chord(
         phi=on_branch(math.atan2(y, x), state.chord_angle),
@@ -87,19 +87,21 @@ def end_vectors(chain: Chain, state: LumpedState, end: int) -> tuple[FloatArray,
 
 
 def com_vectors(chain: Chain, state: LumpedState) -> tuple[FloatArray, FloatArray]:
-    """m, m/s: position and velocity of the centre of mass of every point (the outrigger's centre is the
-    facility's)."""
-    masses = chain.point_masses
+    """m, m/s: position and velocity of the centre of mass of the tether's points (the outrigger's centre is
+    the facility's; a free chain cut off is not the tether's)."""
+    attached = chain.attached
+    masses = chain.point_masses[attached]
     total = float(masses.sum())
     return (
-        state.facility_position + masses @ state.offsets / total,
-        state.facility_velocity + masses @ state.offset_rates / total,
+        state.facility_position + masses @ state.offsets[attached] / total,
+        state.facility_velocity + masses @ state.offset_rates[attached] / total,
     )
 
 
 def linear_momentum(chain: Chain, state: LumpedState) -> FloatArray:
-    """kg m/s, of every body."""
-    momentum: FloatArray = chain.point_masses @ state.velocities
+    """kg m/s, of every body of the tether."""
+    attached = chain.attached
+    momentum: FloatArray = chain.point_masses[attached] @ state.velocities[attached]
     return momentum
 
 
@@ -112,15 +114,18 @@ class VectorKinematics:
         indices = layout.kernel_indices
         self._facility = layout.segments_per_span
         self._positions, self._velocities = indices.positions, indices.velocities
-        self._tip = tuple(int(index) for index in indices.positions[chain.tip_indices[1]])
+        tip, self._sign = chain.chord
+        self._tip = tuple(int(index) for index in indices.positions[tip])
         self._facility_xy = tuple(int(index) for index in indices.positions[self._facility])
         self._theta, self._chord_angle = layout.integral_start, layout.integral_start + 1
-        self._masses = chain.point_masses
-        self._total = float(chain.point_masses.sum())
+        self._attached = chain.attached
+        self._masses = chain.point_masses[self._attached]
+        self._total = float(self._masses.sum())
 
     def tether_angle(self, vector: FloatArray) -> float:
         """rad, psi of the state in ``vector`` (:func:`tether_angle`)."""
-        x, y = float(vector[self._tip[0]]), float(vector[self._tip[1]])
+        sign = self._sign
+        x, y = sign * float(vector[self._tip[0]]), sign * float(vector[self._tip[1]])
         phi = on_branch(math.atan2(y, x), float(vector[self._chord_angle]))
         facility_x, facility_y = float(vector[self._facility_xy[0]]), float(vector[self._facility_xy[1]])
         return phi - on_branch(math.atan2(facility_y, facility_x), float(vector[self._theta]))
@@ -131,7 +136,8 @@ class VectorKinematics:
         facility_position, facility_velocity = offsets[self._facility].copy(), rates[self._facility].copy()
         offsets[self._facility] = 0.0
         rates[self._facility] = 0.0
+        attached = self._attached
         return (
-            facility_position + self._masses @ offsets / self._total,
-            facility_velocity + self._masses @ rates / self._total,
+            facility_position + self._masses @ offsets[attached] / self._total,
+            facility_velocity + self._masses @ rates[attached] / self._total,
         )

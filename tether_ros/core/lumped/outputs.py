@@ -70,9 +70,10 @@ def motor_rate(chain: Chain, state: LumpedState, polar: PolarState | None = None
 
 
 def spin_inertia(chain: Chain, state: LumpedState) -> float:
-    """kg m^2, of the nodes about the facility, with the rotor's."""
-    offsets = state.offsets
-    return float(chain.point_masses @ (offsets[:, 0] ** 2 + offsets[:, 1] ** 2)) + chain.rotor_inertia
+    """kg m^2, of the tether's nodes about the facility, with the rotor's."""
+    attached = chain.attached
+    offsets = state.offsets[attached]
+    return float(chain.point_masses[attached] @ (offsets[:, 0] ** 2 + offsets[:, 1] ** 2)) + chain.rotor_inertia
 
 
 def measured_fields(chain: Chain, state: LumpedState, inertia: float | None = None, line: Chord | None = None,
@@ -120,13 +121,13 @@ def root_loads(chain: Chain, configuration: Configuration, state: LumpedState, t
         tensions = segments(chain, state.offsets, state.offset_rates).tensions
     if psi_dot is None:
         psi_dot = chord(chain, state).spin_rate - facility_polar(state).theta_dot
-    length = configuration.half_length
     loads = {}
     for end, segment in chain.root_segments.items():
         tension = float(tensions[segment])
-        lower, upper = (0.0, length) if end == 1 else (-length, 0.0)
+        tip = configuration.end_coordinate(end)  # +-l, or where a cut left the sub-span
+        lower, upper = (0.0, tip) if end == 1 else (tip, 0.0)
         line = line_moments(configuration.model.tether, lower, upper)
-        papers = (configuration.end_body(end).mass * length + abs(line.first_moment)) * psi_dot**2
+        papers = (configuration.end_body(end).mass * abs(tip) + abs(line.first_moment)) * psi_dot**2
         loads[end] = RootLoad(load=tension, stress=tension / chain.root_area, papers_load=papers)
     return loads
 
@@ -193,7 +194,7 @@ def lumped_outputs(chain: Chain, configuration: Configuration, state: LumpedStat
         spin_inertia=measured["spin_inertia"],
         elastic_energy=elastic,
         dissipated_energy=state.dissipated_energy,
-        max_tension=float(sums.tensions.max()),
+        max_tension=float(sums.tensions[chain.attached_segments].max()),
         end1_stretched_length=float(sums.lengths[chain.span_segments(1)].sum()),
         end2_stretched_length=float(sums.lengths[chain.span_segments(2)].sum()),
         end1_papers_root_load=loads[1].papers_load,

@@ -17,7 +17,7 @@ from typing import Any, ClassVar
 
 from tether_ros.core.enumerations import EventKindName
 from tether_ros.core.lumped import energies
-from tether_ros.core.lumped.chain import Chain
+from tether_ros.core.lumped.chain import Chain, Cut
 from tether_ros.core.lumped.events import LUMPED_EVENTS
 from tether_ros.core.lumped.forces import LumpedEquations
 from tether_ros.core.lumped.initial import initial_state
@@ -82,6 +82,8 @@ class LumpedPlant:
     settings: LumpedSettings
     kernels: LumpedKernels = LumpedKernels.COMPILED
     """The compiled kernels or the Python reference (:class:`LumpedKernels`)."""
+    cuts: tuple[Cut, ...] = ()
+    """The segments broken so far (``sever`` events, :mod:`~tether_ros.core.lumped.sever`), in order."""
     chain: Chain = field(init=False, repr=False, compare=False)
     layout: LumpedLayout = field(init=False, repr=False, compare=False)
 
@@ -94,7 +96,7 @@ class LumpedPlant:
                 "the lumped model has no axial drive (docs/flexible.md section 2): set "
                 "axial_drive: false or tether.model: rigid",
             )
-        object.__setattr__(self, "chain", Chain.of(self.configuration, self.settings))
+        object.__setattr__(self, "chain", Chain.of(self.configuration, self.settings, self.cuts))
         object.__setattr__(self, "layout", LumpedLayout(self.settings.segments, model.outrigger is not None))
 
     @classmethod
@@ -108,8 +110,8 @@ class LumpedPlant:
         return replace(self, kernels=kernels)
 
     def after(self, configuration: Configuration) -> LumpedPlant:
-        """The plant with another configuration (after an event), lumped and computed as this one."""
-        return LumpedPlant(configuration, self.settings, self.kernels)
+        """The plant with another configuration (after an event), lumped, cut and computed as this one."""
+        return LumpedPlant(configuration, self.settings, self.kernels, self.cuts)
 
     @cached_property
     def _kernel_data(self) -> Any:

@@ -10,7 +10,8 @@ so such a scenario is refused at load (exit 2) naming the event:
 - the time-triggered groups in the order the run applies them (by time on the steps' nanosecond grid, then
   by first appearance, as :class:`~tether_ros.core.run.loop.Run` does), up to the first instant a root-triggered
   group (perigee, alignment) could fire, which is after its ``time``; those that come after the run's end
-  never come.
+  never come. Among them, a ``sever`` of an end whose sub-span an earlier one cut at its root (``at: 0``) has
+  nothing left to cut, and root cuts of both ends leave no tether (both models refuse either when it comes).
 """
 
 from __future__ import annotations
@@ -46,10 +47,14 @@ def check_event_order(bodies: tuple[EndBody, EndBody], events: Sequence[Event], 
         if members[0].trigger == "time"
     ]
     held = {1: bodies[0], 2: bodies[1]}
+    rooted: dict[int, str] = {}
+    """End to the id of the event that cut its sub-span at the root."""
     for time, _, members in sorted(timed, key=lambda item: (item[0], item[1])):
         if not (time < earliest_root and time <= duration):
             break
         for event in members:
+            if event.kind == "sever":
+                _check_sever(event, rooted)
             core = event.core()
             try:
                 held[core.end] = core.body_after(held[core.end])
@@ -64,3 +69,22 @@ def _check_distinct_ends(name: str, members: Sequence[Event]) -> None:
         ends = [event.end for event in members]
         again = next(event for index, event in enumerate(members) if event.end in ends[:index])
         raise KeyedValueError(event_key(again.id), f"group {name!r}: {error.reason}") from None
+
+
+def _check_sever(event: Event, rooted: dict[int, str]) -> None:
+    """Refuse a cut of an end already cut at its root, and a root cut that leaves no tether (``rooted`` takes it)."""
+    if event.end in rooted:
+        raise KeyedValueError(
+            f"{event_key(event.id)}.at",
+            f"at t = {event.time} s: end {event.end}'s sub-span was cut at its root by event {rooted[event.end]!r}: "
+            "nothing is left to cut",
+        )
+    if event.at == 0.0:
+        other = 2 if event.end == 1 else 1
+        if other in rooted:
+            raise KeyedValueError(
+                f"{event_key(event.id)}.at",
+                f"at t = {event.time} s: with event {rooted[other]!r}'s cut of end {other} at its root, this cut "
+                f"at end {event.end}'s root leaves no tether",
+            )
+        rooted[event.end] = event.id

@@ -31,8 +31,11 @@ F_MU, F_REST_LENGTH, F_ROOT_STIFFNESS, F_ROOT_DAMPING, F_ROTOR_INERTIA, F_OUTRIG
 F_GRAVITY_SHARE, F_SMALLEST_CHORD_SQUARED, F_CLAMP_CORE_SQUARED, F_TOTAL_MASS = range(6, 10)
 FLOAT_COUNT = 10
 # Positions in KernelData.integers.
-I_FACILITY, I_END1_TIP, I_END2_TIP, I_REACTION, I_OUTRIGGER, I_FUSED_ABS = range(6)
-INTEGER_COUNT = 6
+I_FACILITY, I_CHORD_NODE, I_END2_TIP, I_REACTION, I_OUTRIGGER, I_FUSED_ABS = range(6)
+I_END1_TIP, I_END1_CLAMPED, I_END2_CLAMPED = range(6, 9)
+"""The tether's points run from end 2's tip to end 1's (all of them uncut); a clamp is held unless its root
+segment is cut (``Chain.attached``, ``Chain.clamped``); the chord node is ``Chain.chord``'s."""
+INTEGER_COUNT = 9
 # Positions in KernelIndices.scalars (layout.SCALAR_COMPONENTS).
 S_ROTOR_ANGLE, S_ROTOR_RATE, S_OUTRIGGER_ANGLE, S_OUTRIGGER_RATE = range(4)
 S_THETA, S_CHORD_ANGLE, S_MOTOR_WORK, S_AXIAL_WORK, S_DISSIPATED = range(4, 9)
@@ -75,14 +78,18 @@ class KernelData:
         floats[F_GRAVITY_SHARE] = chain.own_facility_mass / float(chain.point_masses[facility])
         floats[F_SMALLEST_CHORD_SQUARED] = (CHORD_FLOOR * chain.rest_length) ** 2
         floats[F_CLAMP_CORE_SQUARED] = (CLAMP_CORE * chain.rest_length) ** 2
-        floats[F_TOTAL_MASS] = float(chain.point_masses.sum())  # numpy's pairwise sum, as com_vectors takes it
+        floats[F_TOTAL_MASS] = float(chain.point_masses[chain.attached].sum())  # numpy's pairwise sum, as com_vectors
         gravity_masses = np.array(chain.point_masses, dtype=np.float64)
         if rigger is not None:
             gravity_masses[facility] = chain.own_facility_mass
         integers = np.zeros(INTEGER_COUNT, dtype=np.intp)
         integers[I_FACILITY] = facility
+        integers[I_CHORD_NODE] = chain.chord[0]
         integers[I_END1_TIP] = chain.tip_indices[1]
         integers[I_END2_TIP] = chain.tip_indices[2]
+        held = {side for side, _ in chain.clamped}
+        integers[I_END1_CLAMPED] = 1.0 in held
+        integers[I_END2_CLAMPED] = -1.0 in held
         integers[I_REACTION] = REACTION_CODES[chain.reaction]
         integers[I_OUTRIGGER] = rigger is not None
         integers[I_FUSED_ABS] = fused_abs

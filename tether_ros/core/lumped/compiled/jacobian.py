@@ -25,6 +25,8 @@ from tether_ros.core.lumped.compiled.data import (
     F_ROOT_DAMPING,
     F_ROOT_STIFFNESS,
     F_ROTOR_INERTIA,
+    I_END1_CLAMPED,
+    I_END2_CLAMPED,
     I_FACILITY,
     I_OUTRIGGER,
     I_REACTION,
@@ -201,6 +203,8 @@ def jacobian_entries(y: FloatArray, torque: float, positions: IntArray, velociti
     clamp_columns = np.empty(6, dtype=np.intp)
     facility_mass = point_masses[facility]
     for side in (1.0, -1.0):
+        if integers[I_END1_CLAMPED if side > 0.0 else I_END2_CLAMPED] == 0:
+            continue  # its root segment is cut
         node = facility + 1 if side > 0.0 else facility - 1
         clamp_derivatives(side, ox[node], oy[node], ovx[node], ovy[node], cos_r, sin_r, rotor_rate,
                           floats[F_ROOT_STIFFNESS], floats[F_ROOT_DAMPING], floats[F_CLAMP_CORE_SQUARED], force,

@@ -24,7 +24,9 @@ from tether_ros.core.lumped.compiled.data import (
     F_ROOT_STIFFNESS,
     F_ROTOR_INERTIA,
     F_SMALLEST_CHORD_SQUARED,
-    I_END1_TIP,
+    I_CHORD_NODE,
+    I_END1_CLAMPED,
+    I_END2_CLAMPED,
     I_FACILITY,
     I_FUSED_ABS,
     I_OUTRIGGER,
@@ -134,6 +136,8 @@ def right_hand_side(y: FloatArray, torque: float, positions: IntArray, velocitie
     facility_fx = fx[facility]
     facility_fy = fy[facility]
     for side in (1.0, -1.0):
+        if integers[I_END1_CLAMPED if side > 0.0 else I_END2_CLAMPED] == 0:
+            continue  # its root segment is cut
         node = facility + 1 if side > 0.0 else facility - 1
         held = clamp(side, ox[node], oy[node], ovx[node], ovy[node], cos_r, sin_r, rotor_rate,
                      floats[F_ROOT_STIFFNESS], floats[F_ROOT_DAMPING], floats[F_CLAMP_CORE_SQUARED])  # fmt: skip
@@ -209,7 +213,7 @@ def right_hand_side(y: FloatArray, torque: float, positions: IntArray, velocitie
     if rigged:
         derivative[scalars[S_OUTRIGGER_RATE]] = outrigger_accel
     derivative[scalars[S_THETA]] = theta_rate
-    tip = integers[I_END1_TIP]
+    tip = integers[I_CHORD_NODE]
     tx, ty = ox[tip], oy[tip]
     chord_squared = max(tx * tx + ty * ty, floats[F_SMALLEST_CHORD_SQUARED])
     derivative[scalars[S_CHORD_ANGLE]] = (ovx[tip] * -ty + ovy[tip] * tx) / chord_squared

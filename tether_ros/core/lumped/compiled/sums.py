@@ -21,6 +21,10 @@ from tether_ros.core.lumped.compiled.data import (
     F_ROOT_DAMPING,
     F_ROOT_STIFFNESS,
     F_ROTOR_INERTIA,
+    I_END1_CLAMPED,
+    I_END1_TIP,
+    I_END2_CLAMPED,
+    I_END2_TIP,
     I_FACILITY,
     I_OUTRIGGER,
 )
@@ -57,7 +61,8 @@ def point_sums(facility_position: FloatArray, facility_velocity: FloatArray, off
     first_y = 0.0
     first_vx = 0.0
     first_vy = 0.0
-    for point in range(count):
+    first, last = integers[I_END2_TIP], integers[I_END1_TIP]  # the tether's points (a free chain's are not)
+    for point in range(first, last + 1):
         mass = point_masses[point]
         vx = offset_rates[point, 0] + pvx
         vy = offset_rates[point, 1] + pvy
@@ -99,14 +104,17 @@ def point_sums(facility_position: FloatArray, facility_velocity: FloatArray, off
                                      (dx * wx + dy * wy) / length)  # fmt: skip
         tensions[segment] = tension
         lengths[segment] = length
-        stretch = max(length - rest_length, 0.0)
-        segment_elastic += stiffness[segment] * (stretch * stretch)
+        if first <= segment < last:
+            stretch = max(length - rest_length, 0.0)
+            segment_elastic += stiffness[segment] * (stretch * stretch)
 
     facility = integers[I_FACILITY]
     cos_r = math.cos(angles[0])
     sin_r = math.sin(angles[0])
     clamp_elastic = 0.0
     for side in (1.0, -1.0):
+        if integers[I_END1_CLAMPED if side > 0.0 else I_END2_CLAMPED] == 0:
+            continue  # its root segment is cut
         node = facility + 1 if side > 0.0 else facility - 1
         held = clamp(side, offsets[node, 0], offsets[node, 1], offset_rates[node, 0], offset_rates[node, 1], cos_r,
                      sin_r, rotor_rate, floats[F_ROOT_STIFFNESS], floats[F_ROOT_DAMPING],
