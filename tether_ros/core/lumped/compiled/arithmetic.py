@@ -1,4 +1,5 @@
-"""How the lumped model's kernels are compiled, and the one piece of arithmetic they must copy from numpy.
+"""How the lumped model's kernels are compiled, the one piece of arithmetic they must copy from numpy, and the
+geometry the right-hand side and the Jacobian both read from a state.
 
 Every kernel is compiled with :data:`kernel`: cached on disk (``cache=True``; where, see docs/performance.md),
 no fast-math (the operations are IEEE's, in the order written, so that they agree with the Python reference to
@@ -10,6 +11,9 @@ loop, ``larger * sqrt(fma(ratio, ratio, 1))`` (``ratio = smaller / larger``), no
 differ by an ulp in about 40 % of lengths, and the nodes' accelerations relative to the facility (differences
 of accelerations a hundred times larger) turn that ulp into 3e-11 relative. :func:`complex_abs` is numpy's
 loop, with a fused multiply-add where numpy's dispatched loop has one (:data:`NUMPY_ABS_FUSED`).
+
+Both kernels take the points' offsets from the facility out of the state vector (:func:`relative_points`) and
+each segment's span and its rate from those (:func:`segment_span`), the same operations in the same order.
 """
 
 from __future__ import annotations
@@ -26,8 +30,12 @@ from llvmlite import ir
 from numba import njit, types
 from numba.core import config as numba_config
 from numba.extending import intrinsic
+from numpy.typing import NDArray
+
+from tether_ros.core.records.arrays import FloatArray
 
 Function = TypeVar("Function", bound=Callable[..., Any])
+IntArray = NDArray[np.intp]
 
 KERNEL_OPTIONS: dict[str, Any] = {
     "cache": True,
@@ -123,3 +131,35 @@ def _numpy_abs_is_fused() -> bool:
 
 NUMPY_ABS_FUSED = _numpy_abs_is_fused()
 """True where numpy's complex ``abs`` loop uses a fused multiply-add (x86-64 with FMA3, AArch64)."""
+
+
+@kernel
+def relative_points(y: FloatArray, positions: IntArray, velocities: IntArray, facility: int
+                    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:  # fmt: skip
+    """Every point's offset from the facility and its rate, (x, y, vx, vy), read from the state ``y`` (the
+    facility's own, which the state holds as its absolute position and velocity, are zero)."""
+    count = positions.shape[0]
+    ox = np.empty(count)
+    oy = np.empty(count)
+    ovx = np.empty(count)
+    ovy = np.empty(count)
+    for point in range(count):
+        ox[point] = y[positions[point, 0]]
+        oy[point] = y[positions[point, 1]]
+        ovx[point] = y[velocities[point, 0]]
+        ovy[point] = y[velocities[point, 1]]
+    ox[facility] = 0.0
+    oy[facility] = 0.0
+    ovx[facility] = 0.0
+    ovy[facility] = 0.0
+    return ox, oy, ovx, ovy
+
+
+@kernel
+def segment_span(ox: FloatArray, oy: FloatArray, ovx: FloatArray, ovy: FloatArray, segment: int
+                 ) -> tuple[float, float, float, float]:  # fmt: skip
+    """Segment ``segment``'s span from its inner point to its outer one and the span's rate, (dx, dy, wx, wy)."""
+    return (
+        ox[segment + 1] - ox[segment], oy[segment + 1] - oy[segment],
+        ovx[segment + 1] - ovx[segment], ovy[segment + 1] - ovy[segment],
+    )  # fmt: skip

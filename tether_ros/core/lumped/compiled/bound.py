@@ -9,10 +9,10 @@ import scipy.sparse
 from numpy.typing import NDArray
 
 from tether_ros.core.lumped.chain import Chain
-from tether_ros.core.lumped.compiled.arithmetic import NUMPY_ABS_FUSED
+from tether_ros.core.lumped.compiled.arithmetic import NUMPY_ABS_FUSED, IntArray
 from tether_ros.core.lumped.compiled.data import F_TOTAL_MASS, KernelData
 from tether_ros.core.lumped.compiled.jacobian import jacobian_entries
-from tether_ros.core.lumped.compiled.rhs import IntArray, right_hand_side
+from tether_ros.core.lumped.compiled.rhs import right_hand_side
 from tether_ros.core.lumped.compiled.sums import (
     R_ANGULAR_MOMENTUM,
     R_CLAMP_ELASTIC,

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from tether_ros.core.lumped.clamp import CLAMP_GAIN
-from tether_ros.core.lumped.compiled.arithmetic import kernel
+from tether_ros.core.lumped.compiled.arithmetic import IntArray, kernel, relative_points, segment_span
 from tether_ros.core.lumped.compiled.data import (
     F_CLAMP_CORE_SQUARED,
     F_GRAVITY_SHARE,
@@ -37,7 +37,7 @@ from tether_ros.core.lumped.compiled.data import (
     S_ROTOR_RATE,
     S_THETA,
 )
-from tether_ros.core.lumped.compiled.rhs import IntArray, clamp, segment_tension
+from tether_ros.core.lumped.compiled.rhs import clamp, segment_tension
 from tether_ros.core.records.arrays import FloatArray
 
 FACILITY_ENTRIES = 96
@@ -126,29 +126,14 @@ def jacobian_entries(y: FloatArray, torque: float, positions: IntArray, velociti
 
     px = y[positions[facility, 0]]
     py = y[positions[facility, 1]]
-    ox = np.empty(count)
-    oy = np.empty(count)
-    ovx = np.empty(count)
-    ovy = np.empty(count)
-    for item in range(count):
-        ox[item] = y[positions[item, 0]]
-        oy[item] = y[positions[item, 1]]
-        ovx[item] = y[velocities[item, 0]]
-        ovy[item] = y[velocities[item, 1]]
-    ox[facility] = 0.0
-    oy[facility] = 0.0
-    ovx[facility] = 0.0
-    ovy[facility] = 0.0
+    ox, oy, ovx, ovy = relative_points(y, positions, velocities, facility)
 
     # Segment blocks K (over positions) and C (over rates), as segments() and the Python path form them.
     segment_count = count - 1
     block_k = np.empty((segment_count, 2, 2))
     block_c = np.empty((segment_count, 2, 2))
     for segment in range(segment_count):
-        dx = ox[segment + 1] - ox[segment]
-        dy = oy[segment + 1] - oy[segment]
-        wx = ovx[segment + 1] - ovx[segment]
-        wy = ovy[segment + 1] - ovy[segment]
+        dx, dy, wx, wy = segment_span(ox, oy, ovx, ovy, segment)
         length = math.sqrt(dx**2 + dy**2)
         length_rate = (dx * wx + dy * wy) / length
         _, tension = segment_tension(stiffness[segment], damping[segment], rest_length, length, length_rate)

@@ -10,10 +10,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from tether_ros.core.lumped.clamp import CLAMP_GAIN
-from tether_ros.core.lumped.compiled.arithmetic import complex_abs, kernel
+from tether_ros.core.lumped.compiled.arithmetic import IntArray, complex_abs, kernel, relative_points, segment_span
 from tether_ros.core.lumped.compiled.data import (
     F_CLAMP_CORE_SQUARED,
     F_GRAVITY_SHARE,
@@ -42,8 +41,6 @@ from tether_ros.core.lumped.compiled.data import (
     S_THETA,
 )
 from tether_ros.core.records.arrays import FloatArray
-
-IntArray = NDArray[np.intp]
 
 
 @kernel
@@ -93,28 +90,13 @@ def right_hand_side(y: FloatArray, torque: float, positions: IntArray, velocitie
     py = y[positions[facility, 1]]
     pvx = y[velocities[facility, 0]]
     pvy = y[velocities[facility, 1]]
-    ox = np.empty(count)
-    oy = np.empty(count)
-    ovx = np.empty(count)
-    ovy = np.empty(count)
-    for point in range(count):
-        ox[point] = y[positions[point, 0]]
-        oy[point] = y[positions[point, 1]]
-        ovx[point] = y[velocities[point, 0]]
-        ovy[point] = y[velocities[point, 1]]
-    ox[facility] = 0.0
-    oy[facility] = 0.0
-    ovx[facility] = 0.0
-    ovy[facility] = 0.0
+    ox, oy, ovx, ovy = relative_points(y, positions, velocities, facility)
 
     fx = np.zeros(count)
     fy = np.zeros(count)
     segment_dissipation = 0.0
     for segment in range(count - 1):
-        dx = ox[segment + 1] - ox[segment]
-        dy = oy[segment + 1] - oy[segment]
-        wx = ovx[segment + 1] - ovx[segment]
-        wy = ovy[segment + 1] - ovy[segment]
+        dx, dy, wx, wy = segment_span(ox, oy, ovx, ovy, segment)
         length = complex_abs(dx, dy, fused)
         length_rate = (dx * wx - -dy * wy) / length
         elastic, tension = segment_tension(stiffness[segment], damping[segment], rest_length, length, length_rate)

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from tether_ros.core.lumped.compiled.arithmetic import kernel
+from tether_ros.core.lumped.compiled.arithmetic import IntArray, kernel
 from tether_ros.core.lumped.compiled.data import (
     F_CLAMP_CORE_SQUARED,
     F_MU,
@@ -24,7 +24,7 @@ from tether_ros.core.lumped.compiled.data import (
     I_FACILITY,
     I_OUTRIGGER,
 )
-from tether_ros.core.lumped.compiled.rhs import IntArray, clamp, segment_tension
+from tether_ros.core.lumped.compiled.rhs import clamp, segment_tension
 from tether_ros.core.records.arrays import FloatArray
 
 # Positions in the kernel's scalar result.
