@@ -20,12 +20,11 @@ from tether_ros.core.lumped.forces import segments, stator_rate
 from tether_ros.core.lumped.kinematics import Chord, PolarState, chord, com_vectors, end_vectors, facility_polar
 from tether_ros.core.lumped.layout import LumpedState
 from tether_ros.core.physics.model import Configuration
-from tether_ros.core.physics.orbits import elements_from_state
 from tether_ros.core.physics.tether import line_moments
 from tether_ros.core.records.arrays import FloatArray, vector3
 from tether_ros.core.records.controls import Controls
 from tether_ros.core.records.loads import RootLoad
-from tether_ros.core.records.outputs import TetherOutputs
+from tether_ros.core.records.outputs import TetherOutputs, shared_fields
 from tether_ros.core.run.control import ControlInputs
 
 
@@ -151,8 +150,10 @@ def lumped_outputs(chain: Chain, configuration: Configuration, state: LumpedStat
     along = np.array([math.cos(line.phi), math.sin(line.phi)])
     rigged = chain.outrigger is not None
     measured = measured_fields(chain, state, sums.spin_inertia, line, polar)
+    shared = shared_fields(configuration, state, controls, mu, (facility_r, facility_v), (com_r, com_v), ends, loads,
+                           kinetic, potential)  # fmt: skip
     return TetherOutputs(
-        time=state.time,
+        **shared,
         r=polar.r,
         theta=polar.theta,
         psi=psi,
@@ -165,30 +166,8 @@ def lumped_outputs(chain: Chain, configuration: Configuration, state: LumpedStat
         beta_dot=state.outrigger_rate - polar.theta_dot if rigged else 0.0,
         spin_rate=measured["spin_rate"],
         com_offset=float((com_r - facility_r) @ along),
-        end1_mass=configuration.end1.mass,
-        end2_mass=configuration.end2.mass,
-        end1_relative_speed=float(np.linalg.norm(ends[1][1] - facility_v)),
-        end2_relative_speed=float(np.linalg.norm(ends[2][1] - facility_v)),
-        end1_root_load=loads[1].load,
-        end2_root_load=loads[2].load,
-        end1_root_stress=loads[1].stress,
-        end2_root_stress=loads[2].stress,
-        kinetic_energy=kinetic,
-        potential_energy=potential,
-        total_energy=kinetic + potential,
-        motor_work=state.motor_work,
-        axial_work=state.axial_work,
         angular_momentum=sums.angular_momentum,
-        motor_torque=controls.motor_torque,
         axial_force=0.0,
-        facility_position=measured["facility_position"],
-        facility_velocity=vector3(facility_v),
-        com_position=vector3(com_r),
-        com_velocity=vector3(com_v),
-        end1_position=measured["end1_position"],
-        end1_velocity=vector3(ends[1][1]),
-        end2_position=vector3(ends[2][0]),
-        end2_velocity=vector3(ends[2][1]),
         motor_rate=measured["motor_rate"],
         spin_inertia=measured["spin_inertia"],
         elastic_energy=elastic,
@@ -196,8 +175,4 @@ def lumped_outputs(chain: Chain, configuration: Configuration, state: LumpedStat
         max_tension=float(sums.tensions.max()),
         end1_stretched_length=float(sums.lengths[chain.span_segments(1)].sum()),
         end2_stretched_length=float(sums.lengths[chain.span_segments(2)].sum()),
-        end1_papers_root_load=loads[1].papers_load,
-        end2_papers_root_load=loads[2].papers_load,
-        com_orbit=elements_from_state(mu, com_r, com_v, "com"),
-        facility_orbit=elements_from_state(mu, facility_r, facility_v, "facility"),
     )

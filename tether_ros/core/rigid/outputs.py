@@ -7,13 +7,9 @@ the centre of mass and the facility (``OrbitElements.msg``) and the papers' root
 
 from __future__ import annotations
 
-import numpy as np
-
 from tether_ros.core.physics.model import Configuration
-from tether_ros.core.physics.orbits import elements_from_state
-from tether_ros.core.records.arrays import vector3
 from tether_ros.core.records.controls import Controls
-from tether_ros.core.records.outputs import TetherOutputs
+from tether_ros.core.records.outputs import TetherOutputs, shared_fields
 from tether_ros.core.rigid.dynamics import (
     accelerations,
     angular_momentum,
@@ -42,8 +38,10 @@ def derived_outputs(config: Configuration, state: MotionState, controls: Control
     accel = accelerations(config, controls, state)
     loads = {end: root_load(config, state, controls, end, accel) for end in (1, 2)}
     kinetic, potential = kinetic_energy(config, state), potential_energy(config, state)
+    shared = shared_fields(config, state, controls, mu, (facility_r, facility_v), (com_r, com_v), ends, loads,
+                           kinetic, potential)  # fmt: skip
     return TetherOutputs(
-        time=state.time,
+        **shared,
         r=state.r,
         theta=state.theta,
         psi=state.psi,
@@ -56,30 +54,8 @@ def derived_outputs(config: Configuration, state: MotionState, controls: Control
         beta_dot=state.beta_dot,
         spin_rate=state.spin_rate,
         com_offset=com_offset(config, state.z),
-        end1_mass=config.end1.mass,
-        end2_mass=config.end2.mass,
-        end1_relative_speed=float(np.linalg.norm(ends[1][1] - facility_v)),
-        end2_relative_speed=float(np.linalg.norm(ends[2][1] - facility_v)),
-        end1_root_load=loads[1].load,
-        end2_root_load=loads[2].load,
-        end1_root_stress=loads[1].stress,
-        end2_root_stress=loads[2].stress,
-        kinetic_energy=kinetic,
-        potential_energy=potential,
-        total_energy=kinetic + potential,
-        motor_work=state.motor_work,
-        axial_work=state.axial_work,
         angular_momentum=angular_momentum(config, state),
-        motor_torque=controls.motor_torque,
         axial_force=controls.axial_force if config.model.axial_drive else 0.0,
-        facility_position=vector3(facility_r),
-        facility_velocity=vector3(facility_v),
-        com_position=vector3(com_r),
-        com_velocity=vector3(com_v),
-        end1_position=vector3(ends[1][0]),
-        end1_velocity=vector3(ends[1][1]),
-        end2_position=vector3(ends[2][0]),
-        end2_velocity=vector3(ends[2][1]),
         motor_rate=motor_rate(config, state),
         spin_inertia=spin_inertia(config, state),
         elastic_energy=0.0,
@@ -87,8 +63,4 @@ def derived_outputs(config: Configuration, state: MotionState, controls: Control
         max_tension=max(loads[1].load, loads[2].load),
         end1_stretched_length=config.end_coordinate(1) - state.z,
         end2_stretched_length=state.z - config.end_coordinate(2),
-        end1_papers_root_load=loads[1].papers_load,
-        end2_papers_root_load=loads[2].papers_load,
-        com_orbit=elements_from_state(mu, com_r, com_v, "com"),
-        facility_orbit=elements_from_state(mu, facility_r, facility_v, "facility"),
     )
