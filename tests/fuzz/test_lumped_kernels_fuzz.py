@@ -1,16 +1,13 @@
 """The compiled lumped kernels against the Python ones at generated states (issue 25's surface, issue 23's rule).
 
-hypothesis draws the reaction mode, taper, damping, segment count and the seed of a random bent tether with taut,
-slack and just-taut segments (tests.core.lumped.compiled.states), and the motor torque; the right-hand side, the
-Jacobian and the per-step sums must agree to 1e-12 of each component group (the groups and the tolerance of
-tests/core/lumped/compiled). `HYPOTHESIS_PROFILE=campaign` draws many more.
+hypothesis draws a lumped tether, its bent state and the motor torque (tests.fuzz.lumped_states); the right-hand
+side, the Jacobian and the per-step sums must agree to 1e-12 of each component group (the groups and the tolerance
+of tests/core/lumped/compiled). `HYPOTHESIS_PROFILE=campaign` draws many more.
 """
 
 from __future__ import annotations
 
-import numpy as np
 from hypothesis import given
-from hypothesis import strategies as st
 
 from tether_ros.core.lumped.compiled import CompiledEquations, CompiledJacobian, compiled_point_sums, kernel_data
 from tether_ros.core.lumped.forces import LumpedEquations
@@ -18,26 +15,19 @@ from tether_ros.core.lumped.jacobian import LumpedJacobian
 from tether_ros.core.lumped.outputs import point_sums
 from tether_ros.core.records.controls import Controls
 
-from tests.core.lumped.compiled.states import DAMPING_RATIOS, REACTIONS, TAPERS, make_plant, random_state
 from tests.core.lumped.compiled.test_kernels import failing, matrix_errors, vector_errors
 from tests.core.lumped.compiled.test_sums import RELATIVE_TOLERANCE, relative_error
+from tests.fuzz.lumped_states import GeneratedTether, generated_tethers
 from tests.fuzz.profiles import examples
 
 MAX_SEGMENTS = 6
-TORQUE_NM = 5.0e4
 
 
 @examples(8, 500)
-@given(
-    reaction=st.sampled_from(REACTIONS), taper=st.sampled_from(TAPERS), damping_ratio=st.sampled_from(DAMPING_RATIOS),
-    segments=st.integers(1, MAX_SEGMENTS), seed=st.integers(0, 2**32 - 1),
-    torque=st.floats(-TORQUE_NM, TORQUE_NM, allow_nan=False),
-)  # fmt: skip
-def test_the_compiled_kernels_equal_the_python_ones_at_generated_states(
-    reaction: str, taper: str, damping_ratio: float, segments: int, seed: int, torque: float
-) -> None:
-    lumped = make_plant(reaction, taper, damping_ratio, segments)
-    state, _kinds = random_state(lumped, np.random.default_rng(seed))
+@given(tether=generated_tethers(MAX_SEGMENTS))
+def test_the_compiled_kernels_equal_the_python_ones_at_generated_states(tether: GeneratedTether) -> None:
+    lumped, state = tether.build()
+    torque = tether.torque
     vector = lumped.layout.pack(state)
     data = kernel_data(lumped.chain, lumped.layout)
     controls = Controls(motor_torque=torque)
