@@ -22,8 +22,8 @@ from tether_ros.core.run.plant import JacobianFunction
 from tether_ros.core.run.settings import IntegratorSettings
 from tether_ros.core.run.triggers import AlignmentTrigger, ConditionTrigger, PerigeeTrigger, RootTrigger, TimeTrigger
 
-from tests.core.cases import cartmell_config, hanging_state, s4_state
-from tests.core.lumped.cases import circular_state, configuration, lumped_start, plant
+from tests.core.cases import cartmell_config, circular_state, hanging_state, s4_state, small_config
+from tests.core.lumped.cases import lumped_start, plant
 from tests.core.test_integrator import Z_MAX, axial_config
 from tests.core.test_integrator_work import HANG_GUARD_S, _BrokenAwayFromStart, runaway_state
 
@@ -147,7 +147,7 @@ def test_cvode_reports_its_counters_and_takes_the_plant_s_jacobian(method: Integ
     assert rigid.nfev > rigid.steps > 0
     assert rigid.njev > 0  # differenced by CVODE: the rigid model has no Jacobian
     assert rigid.nlu == 0  # scikit-sundae does not expose CVODE's count of factorisations
-    config = configuration()
+    config = small_config()
     lumped = _CountedJacobian(plant(config).configuration, plant(config).settings)
     start = lumped_start(lumped, circular_state(config, psi_dot=0.01))
     result = advance(lumped, start, Controls(), 10.0, settings=IntegratorSettings(method=method, rtol=1e-8, atol=1e-6))
@@ -200,7 +200,7 @@ class _DeclaredBand(LumpedPlant):
 
 
 def test_cvode_s_band_solver_on_a_plant_declaring_its_bandwidths_agrees_with_the_dense_one() -> None:
-    config = configuration()
+    config = small_config()
     banded = _DeclaredBand(plant(config).configuration, plant(config).settings)
     lower, upper = banded.bandwidths() or (0, 0)
     assert 0 < lower < banded.layout.size - 1 or 0 < upper < banded.layout.size - 1  # a band, if a wide one

@@ -24,8 +24,8 @@ from tether_ros.core.run.integrator import EVALUATIONS_MARGIN, EVALUATIONS_PER_S
 from tether_ros.core.run.plant import RightHandSide
 from tether_ros.core.run.settings import IntegratorSettings
 
-from tests.core.cases import cartmell_config, s4_state
-from tests.core.lumped.cases import EXPLICIT, IMPLICIT, circular_state, configuration, lumped_start, plant
+from tests.core.cases import EXPLICIT, cartmell_config, circular_state, s4_state, small_config
+from tests.core.lumped.cases import IMPLICIT, lumped_start, plant
 
 HANG_GUARD_S = 60
 """s; each case below ends in well under a second when bounded."""
@@ -36,7 +36,7 @@ RUNAWAY_DISTANCE_M = 1e170
 def runaway_state(distance_m: float = RUNAWAY_DISTANCE_M) -> tuple[LumpedPlant, LumpedState]:
     """A small lumped tether whose end-1 tip node has run away (as a diverged pre-stretch put it, issue 23):
     the state is finite, its derivative is not."""
-    config = configuration()
+    config = small_config()
     lumped = plant(config)
     start = lumped_start(lumped, circular_state(config, psi_dot=0.01))
     offsets, rates = start.offsets.copy(), start.offset_rates.copy()

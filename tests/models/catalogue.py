@@ -24,20 +24,9 @@ from types import SimpleNamespace
 from typing import Any
 
 from tether_ros.core import registry
-from tether_ros.core.constants import MU_EARTH_M3PS2
 from tether_ros.core.enumerations import EventKindName
-from tether_ros.core.physics.model import (
-    ActuatorLimits,
-    Configuration,
-    Earth,
-    EndBody,
-    Facility,
-    MotorReaction,
-    Outrigger,
-    SystemParameters,
-)
-from tether_ros.core.physics.tether import UniformTether
-from tether_ros.core.rigid.initial import hanging_orbit_rate, state_from_com_orbit, state_from_coordinates
+from tether_ros.core.physics.model import Configuration, MotorReaction, Outrigger
+from tether_ros.core.rigid.initial import state_from_com_orbit
 from tether_ros.core.rigid.start import starting_motion
 from tether_ros.core.rigid.state import MotionState
 from tether_ros.core.run.control import ControlInputs
@@ -45,17 +34,29 @@ from tether_ros.core.run.plant import Capability, Plant
 from tether_ros.core.run.settings import IntegratorSettings
 from tether_ros.core.spec import ModelSpec
 
+from tests.core.cases import (
+    EXPLICIT,
+    ORBIT_RADIUS_M,
+    SMALL_TETHER,
+    SOFT_MODULUS_PA,
+    SOFT_ROOT_STIFFNESS,
+    circular_state,
+    small_config,
+)
 from tests.toy_model.spec import PENDULUM
 
-ORBIT_RADIUS_M = 7.0e6
-TETHER = UniformTether(half_length=10_000.0, material_density=970.0, cross_section_area=5.0e-6)
-"""48.5 kg per sub-span."""
-TETHER_KEYS = {"half_length": 10_000.0, "material_density": 970.0, "cross_section_area": 5.0e-6}
+TETHER = SMALL_TETHER
+TETHER_KEYS = {
+    "half_length": TETHER.half_length,
+    "material_density": TETHER.material_density,
+    "cross_section_area": TETHER.cross_section_area,
+}
 """The shared keys of the ``tether`` section, for :data:`TETHER`."""
 OUTRIGGER = Outrigger(counter_mass=1000.0, half_length=200.0, line_density=0.5)
 END_MASSES_KG = (100.0, 100.0)
 """Payloads at the ends (each end also carries 30 kg of capture equipment)."""
 EQUIPMENT_KG = 30.0
+END_RADIUS_M = 0.5
 
 
 @dataclass(frozen=True)
@@ -72,23 +73,15 @@ def configuration(
     *, reaction: MotorReaction = MotorReaction.LVLH, axial_drive: bool = False, outrigger: bool = False
 ) -> Configuration:
     """A 10 km tether (two sub-spans of 48.5 kg) on a 5 t facility, 130 kg at each end, Earth's mu."""
-    model = SystemParameters(
-        earth=Earth(MU_EARTH_M3PS2),
-        facility=Facility(5000.0, 0.5),
-        tether=TETHER,
-        limits=ActuatorLimits(),
-        motor_reaction=MotorReaction.OUTRIGGER if outrigger else reaction,
-        axial_drive=axial_drive,
-        outrigger=OUTRIGGER if outrigger else None,
-    )
-    end1, end2 = (EndBody(EQUIPMENT_KG, mass, 0.5) for mass in END_MASSES_KG)
-    return Configuration(model, end1, end2)
+    return small_config(
+        TETHER, end_masses=END_MASSES_KG, equipment_mass=EQUIPMENT_KG, end_radius=END_RADIUS_M, reaction=reaction,
+        axial_drive=axial_drive, outrigger=OUTRIGGER if outrigger else None,
+    )  # fmt: skip
 
 
 def swinging(config: Configuration, psi: float = 0.3, psi_dot: float = 2e-3) -> MotionState:
     """On the hanging tether's circular orbit at 7,000 km, at ``psi`` from the vertical and turning at ``psi_dot``."""
-    rate = hanging_orbit_rate(config, ORBIT_RADIUS_M)
-    return state_from_coordinates(ORBIT_RADIUS_M, 0.3, 0.0, rate, psi, psi_dot)
+    return circular_state(config, psi, psi_dot)
 
 
 def eccentric(config: Configuration, true_anomaly: float = -0.4) -> MotionState:
@@ -207,12 +200,12 @@ def cvode(energy: float, work: float, momentum: float) -> dict[str, Accuracy]:
     return {method: Accuracy(each, energy, work, momentum) for method, each in settings.items()}
 
 
-SOFT_LINE = {"segments": 3, "youngs_modulus": 2.0e8, "root_stiffness": 2.0e4, "root_damping": 0.0}
-"""Three segments a sub-span of a soft line; the rotor (I_r = 625 kg m^2) on its clamps at 8 rad/s, so that
-DOP853's steps stay near 0.5 s."""
+SOFT_LINE = {
+    "segments": 3, "youngs_modulus": SOFT_MODULUS_PA, "root_stiffness": SOFT_ROOT_STIFFNESS, "root_damping": 0.0
+}  # fmt: skip
+"""Three segments a sub-span of the soft line, the rotor undamped on its clamps."""
 DAMPED_LINE = {"damping_ratio": 0.2, "root_damping": 5.0e3}
 """0.2 of critical, and the rotor critically damped on its clamps (a torque step would set it ringing)."""
-EXPLICIT = IntegratorSettings(method="DOP853", rtol=1e-11, atol=1e-9)
 
 register(
     ModelUnderTest(

@@ -20,7 +20,8 @@ from tether_ros.core.physics.tether import UniformTether
 from tether_ros.core.run.build import build_run
 from tether_ros.core.scenario.schema import ScenarioError, load_scenario_text
 
-from tests.core.lumped.cases import SMALL_TETHER, SOFT_MODULUS_PA, circular_state, configuration, lumped_start, plant
+from tests.core.cases import SMALL_TETHER, SOFT_MODULUS_PA, circular_state, small_config
+from tests.core.lumped.cases import lumped_start, plant
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "scenarios"
 HANG_GUARD_S = 60
@@ -29,7 +30,7 @@ HANG_GUARD_S = 60
 
 def test_one_segment_s_critical_spin_is_its_stiffness_over_its_tip_mass() -> None:
     """N = 1: ``M phi'^2 = EA / L0`` (M the tip's mass with the half segment it carries), less the gradient."""
-    config = configuration(end_masses=(200.0, 300.0))
+    config = small_config(end_masses=(200.0, 300.0))
     lumped = plant(config, segments=1)
     state = lumped_start(lumped, circular_state(config))
     origin, up = state.facility_position, state.offsets[-1] / np.linalg.norm(state.offsets[-1])
@@ -46,7 +47,7 @@ def test_one_segment_s_critical_spin_is_its_stiffness_over_its_tip_mass() -> Non
 
 def test_a_fine_uniform_chain_s_critical_spin_approaches_the_continuum_string_s_lowest_mode() -> None:
     """No tip masses, N = 200: ``omega_1 = (pi / 2) sqrt(E / rho) / l``, the chain O(1/N^2) below it."""
-    config = configuration(end_masses=(0.0, 0.0))
+    config = small_config(end_masses=(0.0, 0.0))
     lumped = plant(config, segments=200)
     continuum = 0.5 * math.pi * math.sqrt(SOFT_MODULUS_PA / SMALL_TETHER.material_density) / SMALL_TETHER.half_length
     for end in (1, 2):
@@ -55,7 +56,7 @@ def test_a_fine_uniform_chain_s_critical_spin_approaches_the_continuum_string_s_
 
 def _spin_at(fraction: float, segments: int = 3) -> float:
     """rad/s, ``fraction`` of the smaller critical spin of the two sub-spans of the small soft tether."""
-    config = configuration(end_masses=(200.0, 200.0))
+    config = small_config(end_masses=(200.0, 200.0))
     lumped = plant(config, segments)
     state = lumped_start(lumped, circular_state(config))
     origin, up = state.facility_position, state.offsets[-1] / np.linalg.norm(state.offsets[-1])
@@ -66,7 +67,7 @@ def _spin_at(fraction: float, segments: int = 3) -> float:
 
 @pytest.mark.timeout(HANG_GUARD_S)
 def test_a_spin_just_below_the_critical_rate_starts_stretched_and_one_just_past_it_is_refused_naming_it() -> None:
-    config = configuration(end_masses=(200.0, 200.0))
+    config = small_config(end_masses=(200.0, 200.0))
     lumped = plant(config)
     orbit_rate = circular_state(config).theta_dot
     below = _spin_at(0.99)
@@ -87,7 +88,7 @@ def test_the_issue_s_string_spinning_past_its_critical_rate_is_refused_rather_th
 ):
     """N = 2, l = 1 km, EA = 1e4 N, 200 kg tips at 0.5 rad/s: ``M phi'^2 = 50 N/m`` against ``EA / L0 = 20 N/m``."""
     line = UniformTether(half_length=1000.0, material_density=970.0, cross_section_area=5.0e-6)
-    config = configuration(line, end_masses=(200.0, 200.0))
+    config = small_config(line, end_masses=(200.0, 200.0))
     lumped = plant(config, segments=2, modulus=1.0e4 / line.cross_section_area)
     orbit_rate = circular_state(config).theta_dot
     with pytest.raises(LumpedParameterError, match="too soft for the spin of 0.5 rad/s: end 1's sub-span"):
@@ -96,7 +97,7 @@ def test_the_issue_s_string_spinning_past_its_critical_rate_is_refused_rather_th
 
 @pytest.mark.timeout(HANG_GUARD_S)
 def test_a_spin_a_hair_below_the_critical_rate_is_refused_rather_than_started_from_an_unsettled_stretch() -> None:
-    config = configuration(end_masses=(200.0, 200.0))
+    config = small_config(end_masses=(200.0, 200.0))
     lumped = plant(config)
     orbit_rate = circular_state(config).theta_dot
     with pytest.raises(LumpedParameterError, match="does not settle in 10,000 passes"):

@@ -11,14 +11,15 @@ from tether_ros.core.lumped.plant import LumpedPlant
 from tether_ros.core.physics.event_specs import Capture, Release
 from tether_ros.core.physics.velocities import IdealCapture, RelativeVelocity
 
-from tests.core.lumped.cases import circular_state, configuration, lumped_start, plant
+from tests.core.cases import circular_state, small_config
+from tests.core.lumped.cases import lumped_start, plant
 
 PAYLOAD_KG = 80.0
 
 
 def _spinning() -> tuple[LumpedPlant, LumpedState]:
     """End 1 without a payload (equipment 30 kg), end 2 with 100 kg; psi = 0.7, psi' = 5e-3 rad/s."""
-    config = configuration(end_masses=(0.0, 100.0))
+    config = small_config(end_masses=(0.0, 100.0))
     config = config.__class__(config.model, config.end1.__class__(30.0, 0.0, 0.0), config.end2)
     lumped = plant(config)
     return lumped, lumped_start(lumped, circular_state(config, psi=0.7, psi_dot=5e-3))

@@ -29,7 +29,8 @@ from tether_ros.core.physics.tether import TaperedTether
 from tether_ros.core.records.arrays import FloatArray
 from tether_ros.core.records.controls import Controls
 
-from tests.core.lumped.cases import circular_state, configuration, lumped_start, plant
+from tests.core.cases import circular_state, small_config
+from tests.core.lumped.cases import lumped_start, plant
 
 TORQUE_NM = 3.0e4
 RANDOM_STATES = 3
@@ -130,10 +131,10 @@ def _reference_accelerations(lumped: LumpedPlant, state: LumpedState, torque: fl
 
 
 CASES = {
-    "uniform, inertial": lambda: plant(configuration(), segments=2, damping_ratio=0.2, root_damping=3.0e4),
-    "uniform, lvlh": lambda: plant(configuration(reaction=MotorReaction.LVLH), segments=2, damping_ratio=0.1),
+    "uniform, inertial": lambda: plant(small_config(), segments=2, damping_ratio=0.2, root_damping=3.0e4),
+    "uniform, lvlh": lambda: plant(small_config(reaction=MotorReaction.LVLH), segments=2, damping_ratio=0.1),
     "tapered, outrigger, default clamp": lambda: plant(
-        configuration(
+        small_config(
             TaperedTether(
                 half_length=8000.0,
                 material_density=1330.0,
@@ -214,7 +215,7 @@ def test_the_tension_law_is_the_masked_formula_bit_for_bit_with_positive_zeros_w
 ) -> None:
     # The law is written without np.where for speed; the masked formula is the spec's, and a slack
     # segment's tension must be +0 (a -0 would change the shape's bits and the Jacobian's mask).
-    chain = plant(configuration(), segments=6, damping_ratio=damping_ratio).chain
+    chain = plant(small_config(), segments=6, damping_ratio=damping_ratio).chain
     rng = np.random.default_rng(11)
     rest = chain.rest_length
     lengths = rest * np.concatenate([[1.0, 1.0 + 1e-12, 1.0 - 1e-12], rng.uniform(0.9, 1.1, chain.point_count - 4)])
@@ -247,8 +248,8 @@ def test_the_dense_jacobian_is_the_sparse_one_bit_for_bit(case: str) -> None:
 def test_the_solvers_get_the_jacobian_dense_for_a_short_vector_and_sparse_for_a_long_one(
     segments: int, sparse: bool
 ) -> None:
-    lumped = plant(configuration(), segments=segments)
-    state = lumped_start(lumped, circular_state(configuration()))
+    lumped = plant(small_config(), segments=segments)
+    state = lumped_start(lumped, circular_state(small_config()))
     vector = lumped.layout.pack(state)
     assert (vector.size > DENSE_UP_TO) is sparse
     given = lumped.jacobian(Controls(motor_torque=TORQUE_NM), state)(0.0, vector)
@@ -256,7 +257,7 @@ def test_the_solvers_get_the_jacobian_dense_for_a_short_vector_and_sparse_for_a_
 
 
 def test_a_root_folded_onto_the_facility_meets_a_clamp_that_lets_go_instead_of_a_singular_couple() -> None:
-    lumped = plant(configuration(), segments=2, root_damping=0.0)
+    lumped = plant(small_config(), segments=2, root_damping=0.0)
     chain = lumped.chain
     core = CLAMP_CORE * chain.rest_length
     nominal = clamp(chain, 1.0, (chain.rest_length, 0.0), (0.0, 0.0), (math.cos(0.3), math.sin(0.3)), 0.0)

@@ -18,7 +18,8 @@ from tether_ros.core.records.arrays import FloatArray
 from tether_ros.core.records.controls import Controls
 from tether_ros.core.run.settings import IntegratorSettings
 
-from tests.core.lumped.cases import IMPLICIT, circular_state, configuration, lumped_start, plant, run
+from tests.core.cases import circular_state, small_config
+from tests.core.lumped.cases import IMPLICIT, lumped_start, plant, run
 
 FREE_SPACE_MU = 1.0e-6
 """m^3/s^2: gravity too weak to matter (mu / R^3 ~ 1e-27 s^-2)."""
@@ -42,7 +43,7 @@ def _bar_frequency() -> float:
 
 
 def _f1_plant(segments: int) -> LumpedPlant:
-    config = configuration(F1_TETHER, end_masses=(TIP_KG, TIP_KG), mu=FREE_SPACE_MU, facility_mass=HEAVY_FACILITY_KG)
+    config = small_config(F1_TETHER, end_masses=(TIP_KG, TIP_KG), mu=FREE_SPACE_MU, facility_mass=HEAVY_FACILITY_KG)
     return plant(config, segments=segments, modulus=F1_MODULUS_PA)
 
 
@@ -126,7 +127,7 @@ def _first_order_stretch(tether: UniformTether, tip_mass: float, spin: float, mo
 def test_f3_a_steady_spin_stretches_each_sub_span_by_the_integral_to_order_one_over_n_squared(segments: int) -> None:
     spin, modulus = 0.05, 1e14  # strain 4e-6: the stretch's own effect on the radii is below the lumping's
     tether = F1_TETHER
-    config = configuration(tether, end_masses=(TIP_KG, 40.0), mu=FREE_SPACE_MU, facility_mass=HEAVY_FACILITY_KG)
+    config = small_config(tether, end_masses=(TIP_KG, 40.0), mu=FREE_SPACE_MU, facility_mass=HEAVY_FACILITY_KG)
     lumped = plant(config, segments, modulus)  # the facility heavy enough not to circle the centre of mass
     outputs = lumped.outputs(lumped_start(lumped, circular_state(lumped.configuration, psi_dot=spin)), Controls())
     for end, tip_mass in ((1, TIP_KG), (2, 40.0)):
@@ -139,7 +140,7 @@ def test_f3_a_steady_spin_stretches_each_sub_span_by_the_integral_to_order_one_o
 
 
 def test_f4_a_hanging_tether_librates_with_the_period_two_pi_over_root_three_n() -> None:
-    config = configuration()
+    config = small_config()
     lumped = plant(config, segments=4, modulus=1e11, damping_ratio=0.3)
     start = lumped_start(lumped, circular_state(config, psi=0.01))
     mean_motion = math.sqrt(config.model.earth.mu / circular_state(config).r ** 3)

@@ -23,7 +23,8 @@ from tether_ros.core.run.loop import Run, RunStatus
 from tether_ros.core.scenario.schema import load_scenario
 from tether_ros.core.scenario.sections import Event, Velocity
 
-from tests.core.lumped.cases import IMPLICIT, circular_state, configuration, lumped_start, plant, run
+from tests.core.cases import circular_state, small_config
+from tests.core.lumped.cases import IMPLICIT, lumped_start, plant, run
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "scenarios"
 DYNEEMA_FIBRE_PA = 120e9
@@ -72,7 +73,7 @@ def test_a_lumped_tether_runs_through_the_run_loop_with_a_capture_and_a_release(
 
 
 def test_outputs_carry_every_field_with_the_lumped_meanings() -> None:
-    config = configuration(end_masses=(100.0, 50.0))
+    config = small_config(end_masses=(100.0, 50.0))
     lumped = plant(config, segments=3, damping_ratio=0.1)
     start = lumped_start(lumped, circular_state(config, psi=0.2, psi_dot=0.01))
     outputs = lumped.outputs(start, Controls(motor_torque=10.0))
@@ -100,7 +101,7 @@ def test_outputs_carry_every_field_with_the_lumped_meanings() -> None:
 
 def test_the_controller_measures_the_tip_radius_as_the_chord_to_end_1_s_tip() -> None:
     """(That the node measures a published state as the plant does, to the bit: the conformance suite.)"""
-    config = configuration(end_masses=(100.0, 50.0))
+    config = small_config(end_masses=(100.0, 50.0))
     lumped = plant(config, segments=3)
     start = lumped_start(lumped, circular_state(config, psi=0.2, psi_dot=0.01))
     state = run(lumped, start, Controls(), 100.0, 50.0, IMPLICIT).states[-1]
@@ -114,7 +115,7 @@ def test_the_controller_measures_the_tip_radius_as_the_chord_to_end_1_s_tip() ->
 def test_the_pre_stretched_start_has_the_rigid_model_s_root_load_and_a_steady_spin_does_not_breathe(
     segments: int,
 ) -> None:
-    config = configuration(mu=1.0e-3)  # free space: the spin alone loads the tether
+    config = small_config(mu=1.0e-3)  # free space: the spin alone loads the tether
     lumped = plant(config, segments=segments, modulus=6e11)
     rigid = circular_state(config, psi_dot=0.05)
     start = lumped_start(lumped, rigid)

@@ -17,7 +17,8 @@ from tether_ros.core.lumped.settings import LumpedParameterError, LumpedSettings
 from tether_ros.core.physics.model import Facility
 from tether_ros.core.records.controls import Controls
 
-from tests.core.lumped.cases import IMPLICIT, circular_state, configuration, lumped_start, plant, run
+from tests.core.cases import circular_state, small_config
+from tests.core.lumped.cases import IMPLICIT, lumped_start, plant, run
 
 BAD_SETTINGS: list[tuple[str, dict[str, Any]]] = [
     ("tether.segments", {"segments": 0}),
@@ -43,7 +44,7 @@ def test_an_unusable_setting_is_refused_naming_its_scenario_key(key: str, values
 
 
 def test_the_axial_drive_is_refused_with_the_lumped_model() -> None:
-    config = configuration()
+    config = small_config()
     driven = replace(config, model=replace(config.model, axial_drive=True))
     with pytest.raises(LumpedParameterError) as caught:
         LumpedPlant.of(driven, LumpedSettings(youngs_modulus=1e9))
@@ -51,7 +52,7 @@ def test_the_axial_drive_is_refused_with_the_lumped_model() -> None:
 
 
 def test_a_facility_without_spin_inertia_is_refused_since_its_rotor_holds_the_clamps() -> None:
-    config = configuration()
+    config = small_config()
     pointlike = replace(config, model=replace(config.model, facility=Facility(5000.0, 0.0)))
     with pytest.raises(LumpedParameterError) as caught:
         LumpedPlant.of(pointlike, LumpedSettings(youngs_modulus=1e9))
@@ -59,7 +60,7 @@ def test_a_facility_without_spin_inertia_is_refused_since_its_rotor_holds_the_cl
 
 
 def test_a_rigid_state_with_the_facility_off_the_middle_is_refused() -> None:
-    config = configuration()
+    config = small_config()
     with pytest.raises(LumpedParameterError) as caught:
         lumped_start(plant(config), replace(circular_state(config), z=10.0))
     assert caught.value.parameter == "initial_state.z"
@@ -72,7 +73,7 @@ def test_the_default_root_stiffness_is_the_larger_of_the_segment_s_and_the_torqu
 
 def test_the_default_clamps_deflect_less_than_a_milliradian_under_a_step_of_tau_max() -> None:
     tau_max = 1.0e6
-    config = configuration(tau_max=tau_max, end_masses=(100.0, 0.0))
+    config = small_config(tau_max=tau_max, end_masses=(100.0, 0.0))
     lumped = plant(config, segments=2, modulus=5e10)
     chain = lumped.chain
     assert chain.root_stiffness == pytest.approx(2.0 * tau_max / CLAMP_DEFLECTION_AT_TAU_MAX, rel=1e-15)

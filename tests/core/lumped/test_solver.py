@@ -13,7 +13,8 @@ from tether_ros.core.records.controls import Controls
 from tether_ros.core.rigid.state import StateLayout
 from tether_ros.core.run.settings import IntegratorSettings
 
-from tests.core.lumped.cases import circular_state, configuration, lumped_start, plant, run
+from tests.core.cases import circular_state, small_config
+from tests.core.lumped.cases import lumped_start, plant, run
 
 F5_LIKE_TETHER = UniformTether(half_length=50_000.0, material_density=970.0, cross_section_area=62.83e-6)
 """F5's tether (3,047.6 kg per sub-span); with E = 2.5e14 Pa its default clamps hold k = EA L0 = 4e14 N m/rad."""
@@ -44,7 +45,7 @@ def test_the_rigid_layout_keeps_the_scalar_tolerance() -> None:
 def test_a_torque_step_on_a_stiff_tether_stays_on_long_steps_and_dissipates_what_a_monitored_run_does() -> None:
     # The default clamps overdamp the rotor (c / I_r about 1e10 /s): held to atol, the dissipation's integrand
     # on that mode kept Radau near 1e-11 s steps (F5's first 10 s took 700,000 evaluations).
-    config = configuration(F5_LIKE_TETHER, end_masses=(1000.0, 1000.0))
+    config = small_config(F5_LIKE_TETHER, end_masses=(1000.0, 1000.0))
     lumped = plant(config, segments=2, modulus=STIFF_MODULUS_PA)
     start = lumped_start(lumped, circular_state(config, psi_dot=0.01))
     controls = Controls(motor_torque=TORQUE_STEP_NM)

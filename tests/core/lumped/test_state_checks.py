@@ -10,7 +10,8 @@ import pytest
 from tether_ros.core.errors import StateValueError
 from tether_ros.core.lumped.layout import LumpedState
 
-from tests.core.lumped.cases import circular_state, configuration, lumped_start, plant
+from tests.core.cases import circular_state, small_config
+from tests.core.lumped.cases import lumped_start, plant
 
 SCALARS = ("time", "rotor_angle", "rotor_rate", "outrigger_angle", "outrigger_rate", "theta", "chord_angle",
            "motor_work", "axial_work", "dissipated_energy")  # fmt: skip
@@ -18,7 +19,7 @@ ARRAYS = ("facility_position", "facility_velocity", "offsets", "offset_rates")
 
 
 def _state() -> LumpedState:
-    lumped = plant(configuration())
+    lumped = plant(small_config())
     return lumped_start(lumped, circular_state(lumped.configuration))
 
 

@@ -12,7 +12,8 @@ from tether_ros.core.lumped.plant import LumpedPlant
 from tether_ros.core.physics.model import MotorReaction, Outrigger
 from tether_ros.core.physics.tether import TaperedTether
 
-from tests.core.lumped.cases import SMALL_TETHER, circular_state, configuration, lumped_start, plant
+from tests.core.cases import SMALL_TETHER, circular_state, small_config
+from tests.core.lumped.cases import lumped_start, plant
 
 TAPERED = TaperedTether(
     half_length=8000.0, material_density=1330.0, strength=7e9, design_tip_speed=1500.0, design_tip_mass=300.0
@@ -27,7 +28,7 @@ SEGMENTS = 4
 def make_plant(reaction: str, taper: str, damping_ratio: float, segments: int = SEGMENTS) -> LumpedPlant:
     """A small lumped tether with that motor reaction, taper and segment damping (the default clamps)."""
     tether = TAPERED if taper == "tapered" else SMALL_TETHER
-    config = configuration(
+    config = small_config(
         tether, reaction=MotorReaction(reaction) if reaction != "outrigger" else MotorReaction.INERTIAL,
         outrigger=OUTRIGGER if reaction == "outrigger" else None, tau_max=5.0e4,
     )  # fmt: skip
