@@ -234,3 +234,44 @@ def test_a_cvode_leg_shorter_than_the_rounding_of_its_time_is_crept_over_in_one_
     np.testing.assert_allclose(solver.y, [1.0 - span, 2.0 - 2.0 * span], rtol=1e-15)
     dense = solver.dense_output()  # no time lies between the two: the ends
     np.testing.assert_allclose(np.array([dense(start), dense(bound)]), np.array([[1.0, 2.0], solver.y]), rtol=1e-15)
+
+
+NEVER = ConditionTrigger(condition=lambda _state: -1.0, direction=1, after=-1.0)
+"""A trigger whose condition never changes sign: watched after every step, it keeps a leg one step at a time."""
+
+
+@pytest.mark.parametrize("method", CVODE_METHODS)
+def test_a_carried_cvode_leg_watching_nothing_goes_to_each_boundary_in_one_call_bit_for_bit(
+    method: IntegratorMethod,
+) -> None:
+    config = configuration()
+    lumped = plant(config)
+    start = lumped_start(lumped, circular_state(config, psi_dot=0.01))
+    settings = IntegratorSettings(method=method, rtol=1e-9, atol=1e-7)
+    in_one_call: Stepper[LumpedState] = Stepper(settings, 5.0, 60.0)
+    step_by_step: Stepper[LumpedState] = Stepper(settings, 5.0, 60.0)
+    a = b = start
+    for step in range(1, 13):
+        a = in_one_call.step(lumped, a, Controls(), 5.0 * step).state
+        b = step_by_step.step(lumped, b, Controls(), 5.0 * step, triggers=(NEVER,)).state
+        assert np.array_equal(lumped.layout.pack(a), lumped.layout.pack(b))
+        assert in_one_call.leg is not None
+        assert step_by_step.leg is not None
+        # the size a new leg would start with: the last step's, as the right-hand side saw it
+        assert in_one_call.leg.step_size == step_by_step.leg.step_size
+    assert step_by_step.leg.steps > 12
+    assert in_one_call.leg.nfev == step_by_step.leg.nfev
+    # counted as CVODE's tries: the accepted steps, and any retried
+    assert step_by_step.leg.steps <= in_one_call.leg.steps <= step_by_step.leg.steps * 1.1
+
+
+@pytest.mark.parametrize("method", CVODE_METHODS)
+def test_a_carried_cvode_leg_in_one_call_is_bounded_by_max_steps_and_says_where_it_got(
+    method: IntegratorMethod,
+) -> None:
+    stepper: Stepper[MotionState] = Stepper(cvode(method, max_steps=5), 1000.0, 1000.0)
+    with pytest.raises(IntegrationBudgetError, match=f"{method} took 5 steps .integrator.max_steps.") as error:
+        stepper.step(RigidPlant(cartmell_config()), s4_state(), Controls(motor_torque=5e6), 1000.0)
+    assert 0.0 < error.value.time < 1000.0
+    assert isinstance(error.value.state, MotionState)
+    assert error.value.state.time == error.value.time

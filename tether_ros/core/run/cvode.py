@@ -8,6 +8,12 @@ gives it those on CVODE: a step is ``CVode(..., CV_ONE_STEP)`` with the bound as
 output is CVODE's own interpolation of its Nordsieck history (``CVodeGetDky``, reached through ``CVode`` in
 normal mode at a time inside the last step, which takes no step).
 
+Where the driver watches nothing (no stop, no trigger), :meth:`CvodeSolver.advance_to` lets CVODE take all the
+steps to a time in one call (its normal mode), without a return to Python per step. CVODE's steps do not
+depend on how they are asked for, except the first: its initial step estimate reads the output time (``cvHin``
+bounds the step by a tenth of the distance to it), so a leg's first step is always taken one-step toward the
+bound, and then a run carried in normal mode is bit for bit the run stepped one step at a time.
+
 What scikit-sundae does not expose, and what stands in for it:
 
 - Quadratures (CVODES's, with ``errconQ`` off): a plant's unmonitored integrals stay in the state, with an
@@ -47,10 +53,13 @@ difference-quotient Jacobian's increment stays finite, and so large that the com
 
 TSTOP_RETURN = 1
 """CVODE's ``CV_TSTOP_RETURN``: the step ended on the stop time (the bound)."""
+TOO_MUCH_WORK = -1
+"""CVODE's ``CV_TOO_MUCH_WORK``: a normal-mode call took ``mxstep`` steps without reaching its output time."""
 TOO_CLOSE = -27
 """CVODE's ``CV_TOO_CLOSE``: the bound is within rounding of the start (no step can be sized)."""
 STEPS_PER_CALL = 1_000_000
-"""CVODE's ``mxstep``: a one-step call takes one step, so it never binds (the driver counts the budget)."""
+"""CVODE's ``mxstep`` by default: a one-step call takes one step, so it never binds (the driver counts the budget
+of those); a normal-mode call (:meth:`CvodeSolver.advance_to`) is bounded by the ``max_num_steps`` it is given."""
 
 WARNINGS_FILE_VARIABLE = "SUNLOGGER_WARNING_FILENAME"
 """The environment variable SUNDIALS reads, when it creates a solver's context, for its warnings' file."""
@@ -64,6 +73,7 @@ class CvodeSolver:
 
     ``jac`` gives ``d f / d y`` (a dense array or a scipy sparse matrix); without it CVODE differences ``fun``.
     ``band`` is ``(lower, upper)``, the Jacobian's bandwidths, for CVODE's band solver (dense without it).
+    ``max_num_steps`` bounds the steps of one :meth:`advance_to` call.
     """
 
     def __init__(
@@ -80,6 +90,7 @@ class CvodeSolver:
         first_step: float | None = None,
         jac: Jacobian | None = None,
         band: tuple[int, int] | None = None,
+        max_num_steps: int = STEPS_PER_CALL,
     ) -> None:
         self._fun = fun
         self._jac = jac
@@ -91,9 +102,17 @@ class CvodeSolver:
         self.nfev = 0
         self.njev = 0
         self.nlu = 0
+        self.out_of_steps = False
+        self.tries = 0
+        """CVODE's step tries as the right-hand side saw them: the distinct times it was evaluated at (its BDF and
+        Adams correctors evaluate it only at the end of the step they try; a retried step counts twice, and the
+        first step's size estimate a few). scikit-sundae does not expose CVODE's count of steps."""
+        """The last :meth:`advance_to` took ``max_num_steps`` steps without reaching its time."""
         self._t_old = self.t
         self._interpolated = False
         """The dense output was evaluated since the last step."""
+        self._evaluated_at = (self.t, self.t)
+        """The last two distinct times the right-hand side was evaluated at (:meth:`_evaluated_step`)."""
         self._line: tuple[float, FloatArray, FloatArray] | None = None
         """The start, state and slope of a :meth:`_creep` (its dense output), else None."""
         options: dict[str, Any] = {
@@ -102,7 +121,7 @@ class CvodeSolver:
             "atol": _finite(atol),
             "max_step": 0.0 if math.isinf(max_step) else float(max_step),  # 0: unbounded
             "first_step": 0.0 if first_step is None else float(first_step),  # 0: CVODE's own estimate
-            "max_num_steps": STEPS_PER_CALL,
+            "max_num_steps": int(max_num_steps),
         }
         if jac is not None:
             options["jacfn"] = self._jacobian
@@ -122,6 +141,17 @@ class CvodeSolver:
     def _rhs(self, time: float, y: FloatArray, derivative: FloatArray) -> None:
         # CVODE's y is a read-only view of its own vector: the plant gets a copy it may keep.
         derivative[:] = self._fun(time, np.array(y))
+        if time != self._evaluated_at[1]:
+            self._evaluated_at = (self._evaluated_at[1], time)
+            self.tries += 1
+
+    def _evaluated_step(self) -> float | None:
+        """s, the last step's size as the right-hand side saw it: CVODE's BDF and Adams correctors evaluate it
+        only at the end of the step they try, so the last two times it was evaluated at are the ends of the last
+        two tries (of the last two steps, unless the last was retried). CVODE's own ``hu`` is not exposed; this
+        is what a new leg starts with (a first step's size, checked like any other)."""
+        before, last = self._evaluated_at
+        return last - before if last > before else self.step_size
 
     def _jacobian(self, time: float, y: FloatArray, _derivative: FloatArray, matrix: FloatArray) -> None:
         assert self._jac is not None  # CVODE calls it only when given
@@ -169,6 +199,27 @@ class CvodeSolver:
         self.y = result.y
         self.step_size = self.t - self._t_old
         self.nfev, self.njev = int(result.nfev), int(result.njev)
+        if result.status == TSTOP_RETURN or self.t >= self.t_bound:
+            self.t = self.t_bound
+            self.status = "finished"
+        return None
+
+    def advance_to(self, time: float) -> str | None:
+        """All of CVODE's steps to ``time`` (no later than ``t_bound``) in one call, the state there from its
+        interpolation; a message if CVODE failed, else None. The solver is not stepped one step at a time again
+        (CVODE's one-step mode would first return the step this call ended inside)."""
+        result = self._call(self._solver.step, time, "normal", self.t_bound)
+        self._interpolated = False
+        self.nfev, self.njev = int(result.nfev), int(result.njev)
+        self.step_size = self._evaluated_step()
+        if not result.success:
+            self.status = "failed"
+            self.out_of_steps = result.status == TOO_MUCH_WORK
+            if self.out_of_steps:  # CVODE returns where it got to
+                self.t, self.y = float(result.t), result.y
+            return self._message(result)
+        self._t_old, self.t = self.t, float(result.t)
+        self.y = result.y
         if result.status == TSTOP_RETURN or self.t >= self.t_bound:
             self.t = self.t_bound
             self.status = "finished"

@@ -90,6 +90,8 @@ SOLVERS: dict[IntegratorMethod, type[OdeSolver] | Callable[..., CvodeSolver]] = 
 """The integrator methods: the solver for each name of :data:`INTEGRATOR_METHODS` (scipy's class, or CVODE's)."""
 JACOBIAN_METHODS: frozenset[IntegratorMethod] = frozenset({"Radau", "BDF", "CVODE_BDF", "CVODE_ADAMS"})
 """The methods that take a plant's Jacobian (:class:`~tether_ros.core.run.plant.JacobianPlant`), dense or sparse."""
+CVODE_METHODS: frozenset[IntegratorMethod] = frozenset({"CVODE_BDF", "CVODE_ADAMS"})
+"""The methods whose solver is CVODE's, which can also be carried to a time in one call (:meth:`Leg.reach`)."""
 STIFF_METHODS: frozenset[IntegratorMethod] = frozenset({"Radau", "BDF", "LSODA", "CVODE_BDF"})
 """The methods that cope with stiff equations (LSODA switches to BDF when it finds them stiff; CVODE's Adams
 methods do not: their stability regions are small whatever solves the corrector)."""
@@ -128,7 +130,8 @@ class StepResult(Generic[StateT]):
     nlu: int
     """LU decompositions (implicit methods)."""
     steps: int
-    """Accepted integrator steps."""
+    """Accepted integrator steps (a CVODE leg carried to a boundary in one call, :meth:`Leg.reach`, counts its
+    tries there: :attr:`~tether_ros.core.run.cvode.CvodeSolver.tries`)."""
     end_stop: int = 0
     """+1 (the upper bound) or -1 (the lower bound) for an END_STOP, else 0."""
     trigger: Trigger | None = None
@@ -359,6 +362,8 @@ class Leg(Generic[StateT]):
         band = band_of(settings, plant)
         if band is not None:
             options["band"] = band
+        if settings.method in CVODE_METHODS:
+            options["max_num_steps"] = settings.max_steps
         self._equations = plant.equations(controls, state)
         self._started = False
         self._dense: Callable[[float], FloatArray] | None = None
@@ -486,10 +491,38 @@ class Leg(Generic[StateT]):
         """
         solver = self._solver
         while solver.t < end:
+            if self.steps and not self._watches and isinstance(solver, CvodeSolver):
+                return self._state(end, self._advance_to(solver, end))
             if self._step():
                 return None
         vector: FloatArray = solver.y if solver.t == end else self._dense_output()(end)
         return self._state(end, vector)
+
+    def _advance_to(self, solver: CvodeSolver, end: float) -> FloatArray:
+        """The state at ``end`` from all of CVODE's steps there in one call, past the leg's first step (taken one
+        step at a time, so that CVODE sizes it as it always does). Its steps are counted as CVODE's tries
+        (:attr:`CvodeSolver.tries`: the binding does not expose CVODE's count), and ``max_steps`` bounds each
+        call, in CVODE."""
+        t_before, y_before = float(solver.t), np.array(solver.y)
+        tries = solver.tries
+        try:
+            message = solver.advance_to(end)
+        except _UNWOUND as error:
+            raise self._failure(error, t_before, y_before) from None
+        self.steps += solver.tries - tries
+        if solver.out_of_steps:
+            raise self.budget.exceeded(float(solver.t), self.step_size, self._state(float(solver.t), solver.y))
+        if solver.status == "failed":
+            raise IntegrationFailedError(str(message), t_before, self._state(t_before, y_before))
+        if not np.isfinite(solver.y).all():
+            bad = self._non_finite(float(solver.t), solver.y)
+            raise IntegrationFailedError(
+                f"the solver's state became non-finite ({bad}) on its way from t = {t_before} s to {end} s",
+                t_before,
+                self._state(t_before, y_before),
+            )
+        self._dense = None
+        return solver.y
 
     def locate(self, sample_times: Sequence[float] = ()) -> tuple[_Hit | None, list[StateT]]:
         """Integrate to the bound, or to the first watch (all armed) located to rounding; samples on the way."""
