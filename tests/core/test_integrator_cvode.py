@@ -259,10 +259,13 @@ def test_a_carried_cvode_leg_watching_nothing_goes_to_each_boundary_in_one_call_
         assert step_by_step.leg is not None
         # the size a new leg would start with: the last step's, as the right-hand side saw it
         assert in_one_call.leg.step_size == step_by_step.leg.step_size
-    assert step_by_step.leg.steps > 12
-    assert in_one_call.leg.nfev == step_by_step.leg.nfev
+    one_call, stepped = in_one_call.leg, step_by_step.leg
+    assert one_call is not None
+    assert stepped is not None
+    assert stepped.steps > 12
+    assert one_call.nfev == stepped.nfev
     # counted as CVODE's tries: the accepted steps, and any retried
-    assert step_by_step.leg.steps <= in_one_call.leg.steps <= step_by_step.leg.steps * 1.1
+    assert stepped.steps <= one_call.steps <= stepped.steps * 1.1
 
 
 @pytest.mark.parametrize("method", CVODE_METHODS)
