@@ -12,7 +12,7 @@ Each surface gets generated inputs (seeded) sent to a running node, and each inp
     action               SpinTo goals on controller_node (S6) with generated kinds, targets and tolerances:
                          rejected or accepted as the in-process checks say (else wrong); an accepted one is
                          cancelled and must answer, with the modes before it restored (else wrong); at the
-                         end, a goal after the run's last state must be rejected
+                         end, a goal running at the run's last state must be aborted, one after it rejected
     external controller  `tether sim --controller external` runs of S3 (tau_max 25 MN m, 20 steps) answered by
                          this script with generated commands (huge, non-finite, for past and far-future
                          steps, then the step's own): the run must end with exit 0 and every state, each
@@ -20,6 +20,9 @@ Each surface gets generated inputs (seeded) sent to a running node, and each inp
 
     traceback   a Python traceback in the node's output;   hang   no answer within --timeout
     wrong       an answer other than the in-process check's, or a value not as it must be;   loss   lost data
+
+controller_node gets S6's initial state at each step, serialised as its dynamics node sends it (a state its
+model cannot measure, such as one without the sub-span lengths, is ignored, rightly, and never answered).
 
 Per surface one line, ``SURFACE: tried N  clean N  traceback N  hang N  wrong N  loss N``; exit status 1 if any
 column but tried and clean is not 0. Run inside the environment (`source scripts/env.bash`):
@@ -137,32 +140,48 @@ def _same(a: Any, b: Any) -> bool:
 
 
 class StateSource:
-    """Publishes plausible states of S6 (a rigid tether in orbit at rest) to controller_node, one step each."""
+    """Publishes S6's initial state (a rigid tether in orbit, as its dynamics node would) to controller_node,
+    one step each: a state the node's model can measure, or the node ignores it (rightly) and never answers."""
 
-    def __init__(self, node: Any) -> None:
+    def __init__(self, node: Any, scenario: Path) -> None:
         from tether_msgs.msg import TetherCommand, TetherState
 
-        from tether_ros import topics
+        from tether_ros import convert, topics
+        from tether_ros.core.run.build import build_run
+        from tether_ros.core.run.loop import Run
+        from tether_ros.core.scenario.schema import load_scenario
         from tether_ros.nodes.rclpy_qos import to_rclpy
 
+        run = Run(build_run(load_scenario(scenario)), schedule_scenario_events=False)
         self.node, self.step, self.commands = node, 0, 0
-        self.message_type = TetherState
+        self.step_count, self._step_ns = run.step_count, run.control_step_ns
+        self._outputs, self._fields = run.outputs(), convert.state_fields
         self.publisher = node.create_publisher(TetherState, topics.STATE.name, to_rclpy(topics.STATE.qos))
-        node.create_subscription(TetherCommand, topics.COMMAND.name, self._on_command, to_rclpy(topics.COMMAND.qos))
+        self.subscription = node.create_subscription(
+            TetherCommand, topics.COMMAND.name, self._on_command, to_rclpy(topics.COMMAND.qos)
+        )
 
     def _on_command(self, message: Any) -> None:
         self.commands += 1
 
+    def matched(self, timeout_s: float) -> bool:
+        """True once the node reads our states and we read its commands (a command before that is lost)."""
+        return _wait(
+            self.node,
+            lambda: self.publisher.get_subscription_count() > 0 and self.subscription.get_publisher_count() > 0,
+            timeout_s,
+        )
+
     def answered(self, timeout_s: float, last: bool = False) -> bool:
         """Publish the next state (``last``: the run's last); True once its command came (the last has none)."""
-        if not _wait(self.node, lambda: self.publisher.get_subscription_count() > 0, timeout_s):
+        from tether_ros import cdr, topics
+
+        if not self.matched(timeout_s):
             return False
-        self.step += 1
-        state = self.message_type(step=self.step if not last else 3000, r=6.87e6, theta_dot=0.0011089979,
-                                  end1_mass=1000.0, end2_mass=1000.0)  # fmt: skip
-        state.header.stamp.sec = self.step
+        self.step = self.step_count if last else self.step + 1
+        fields = self._fields(self._outputs, self.step, self.step * self._step_ns, 0)
         before = self.commands
-        self.publisher.publish(state)
+        self.publisher.publish(cdr.encode_message(topics.STATE.type_name, fields))
         return last or _wait(self.node, lambda: self.commands > before, timeout_s)
 
 
@@ -191,9 +210,9 @@ def fuzz_parameters(node: Any, directory: Path, count: int, rng: random.Random, 
     process = _node("controller_node", scenario_path, directory / "parameters.log", "command_subscribers:=0")
     try:
         client = AsyncParameterClient(node, "controller_node")
-        states = StateSource(node)
+        states = StateSource(node, scenario_path)
         if not client.wait_for_services(timeout_sec=timeout_s * 3) or not states.answered(timeout_s * 3):
-            tally.add(process.failure() or "hang", "controller_node never answered")
+            tally.add(process.failure() or "hang", f"controller_node never answered: {process.output()[-200:]}")
             return tally
         names = list(SETTERS)
         for _ in range(count):
@@ -278,7 +297,7 @@ def fuzz_service(node: Any, directory: Path, count: int, rng: random.Random, tim
             node, lambda: node.count_subscribers(topics.CLOCK.name) > 0 and time.monotonic() - started > 1.0,
             timeout_s * 3,
         ):  # fmt: skip
-            tally.add(process.failure() or "hang", "capture_event_node never answered")
+            tally.add(process.failure() or "hang", f"capture_event_node never answered: {process.output()[-200:]}")
             return tally
         for index in range(count):
             request = _request(rng, index)
@@ -313,6 +332,28 @@ def fuzz_service(node: Any, directory: Path, count: int, rng: random.Random, tim
     return tally
 
 
+def _end_run(node: Any, spin_to: Any, states: StateSource, goal: Any, tally: Tally, process: NodeProcess,
+             timeout_s: float) -> bool:  # fmt: skip
+    """Publish the run's last state while ``goal`` runs: True once the node has taken it (the goal aborted, as
+    the last state aborts a running goal), so that a goal sent next comes after it; else tallied, False."""
+    from action_msgs.msg import GoalStatus
+
+    what = "a goal running at the run's last state"
+    handle = _answer(node, spin_to.send_goal_async(goal), timeout_s)
+    if handle is None or not handle.accepted:
+        tally.add(process.failure() or ("hang" if handle is None else "wrong"), f"{what}: not accepted")
+        return False
+    states.answered(timeout_s, last=True)
+    result = _answer(node, handle.get_result_async(), timeout_s)
+    if result is None:
+        tally.add(process.failure() or "hang", f"{what}: never aborted")
+        return False
+    if result.status != GoalStatus.STATUS_ABORTED:
+        tally.add("wrong", f"{what}: status {result.status}, not aborted")
+        return False
+    return True
+
+
 def fuzz_action(node: Any, directory: Path, count: int, rng: random.Random, timeout_s: float) -> Tally:
     from action_msgs.msg import GoalStatus
     from rclpy.action import ActionClient
@@ -334,9 +375,9 @@ def fuzz_action(node: Any, directory: Path, count: int, rng: random.Random, time
     try:
         spin_to = ActionClient(node, SpinTo, "/controller_node/spin_to")
         parameters = AsyncParameterClient(node, "controller_node")
-        states = StateSource(node)
+        states = StateSource(node, scenario_path)
         if not spin_to.wait_for_server(timeout_sec=timeout_s * 3) or not states.answered(timeout_s * 3):
-            tally.add(process.failure() or "hang", "controller_node never answered")
+            tally.add(process.failure() or "hang", f"controller_node never answered: {process.output()[-200:]}")
             return tally
         for index in range(count + 1):
             last = index == count  # the last goal comes after the run's last state
@@ -345,8 +386,8 @@ def fuzz_action(node: Any, directory: Path, count: int, rng: random.Random, time
             goal = SpinTo.Goal(target_kind=rng.choice((0, 1, 1, 2)), target=target, tolerance=tolerance)
             if last:
                 goal = SpinTo.Goal(target_kind=0, target=0.0013, tolerance=1e-5)
-                states.answered(timeout_s, last=True)
-                _wait(node, lambda: False, 1.0)  # the last state there before the goal
+                if not _end_run(node, spin_to, states, goal, tally, process, timeout_s):
+                    break
             what = f"kind {goal.target_kind} target {goal.target:g} tolerance {goal.tolerance:g}" + (
                 " after the last state" if last else ""
             )
