@@ -119,3 +119,69 @@ def test_an_impossible_order_ends_the_cli_with_exit_2_before_any_bag(
     assert f"{path}: events[again]: at t = 100.0 s: end 1 holds no payload to lose" in err
     assert "Traceback" not in err
     assert not bag.exists()
+
+
+def _sever(event_id: str, end: int, time: float, at: float, **keys: Any) -> dict[str, Any]:
+    return {"id": event_id, "kind": "sever", "end": end, "trigger": "time", "time": time, "at": at, **keys}
+
+
+def test_a_second_sever_of_an_end_cut_at_its_root_is_refused_at_load_naming_it() -> None:
+    """v6_tss1r_cut cuts end 1's sub-span at its root at t = 0: nothing of it is left to cut again."""
+    message = _refusal(_document("v6_tss1r_cut", extra=[_sever("again", 1, 100.0, 0.5)]))
+    assert (
+        "case.yaml: events[again]: at t = 100.0 s: nothing lies beyond the cut of end 1's sub-span "
+        "(its sub-span and body left with 'break')"
+    ) in message
+
+
+def test_a_second_sever_of_an_end_cut_beyond_its_root_is_taken() -> None:
+    """A cut at u = 0.5 leaves half the sub-span at the facility: cutting that again cuts off a bare piece of line."""
+    events = [_sever("first", 1, 0.0, 0.5), _sever("second", 1, 100.0, 0.5)]
+    parse_scenario(_document("v6_tss1r_cut", events), "case.yaml")
+
+
+@pytest.mark.parametrize("trigger", ["time", "perigee"])
+def test_cuts_of_both_roots_in_one_group_are_refused_at_load_whatever_the_trigger(trigger: str) -> None:
+    pair = [_sever(f"root_{end}", end, 0.0, 0.0, group="both", trigger=trigger) for end in (1, 2)]
+    message = _refusal(_document("v6_tss1r_cut", pair))
+    assert "case.yaml: events[root_2]: group 'both': the cuts leave no tether" in message
+
+
+def test_a_cut_of_the_other_root_after_one_root_was_cut_is_refused_at_load() -> None:
+    message = _refusal(_document("v6_tss1r_cut", extra=[_sever("other", 2, 100.0, 0.0)]))
+    assert "case.yaml: events[other]: at t = 100.0 s: the cuts leave no tether" in message
+
+
+def test_a_release_of_an_end_after_its_sever_is_refused_saying_its_body_left_with_the_cut() -> None:
+    message = _refusal(_document("v6_tss1r_cut", extra=[_release("throw", 1, 100.0, fraction=1.0)]))
+    assert (
+        "case.yaml: events[throw]: at t = 100.0 s: end 1 holds no payload to lose (its body left with 'break')"
+    ) in message
+
+
+def test_a_sever_of_an_end_after_its_payload_was_released_is_taken() -> None:
+    """The bare line is cut: what lies beyond is tether alone."""
+    events = [_release("throw", 1, 0.0, fraction=1.0), _sever("cut", 1, 100.0, 0.5)]
+    parse_scenario(_document("v6_tss1r_cut", events), "case.yaml")
+
+
+def test_a_sever_with_the_axial_drive_is_refused_at_load_and_after_the_run_s_end_is_not() -> None:
+    document = {**_document("v6_tss1r_cut"), "axial_drive": True}
+    message = _refusal(document)
+    assert "case.yaml: events[break]: a sever needs the facility held on the tether (no axial drive)" in message
+    parse_scenario({**document, "events": [_sever("never", 1, 1e6, 0.5)]}, "case.yaml")
+
+
+def test_a_second_sever_of_a_root_cut_ends_the_cli_with_exit_2_before_any_bag(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "case.yaml"
+    document = _document("v6_tss1r_cut", extra=[_sever("again", 1, 100.0, 0.0)])
+    path.write_text(yaml.safe_dump(document, sort_keys=False), encoding="utf-8")
+    bag = tmp_path / "bag"
+    status = main(["sim", str(path), "--headless", "--quiet", "-o", str(bag)])
+    err = capsys.readouterr().err
+    assert status == EXIT_USAGE, err
+    assert f"{path}: events[again]: at t = 100.0 s: nothing lies beyond the cut of end 1's sub-span" in err
+    assert "Traceback" not in err
+    assert not bag.exists()

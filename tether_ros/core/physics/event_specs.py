@@ -130,6 +130,27 @@ class Sever:
         """No body: the end body leaves with the cut-off tether."""
         return replace(body, payload_mass=0.0, equipment_mass=0.0)
 
+    def span_after(self, span: float, body: EndBody) -> float:
+        """m, what the cut leaves of the end's sub-span of material length ``span`` (facility to tip): ``at span``.
+
+        Refuses a cut with nothing beyond it: a sub-span already cut at its root, without its end body.
+        """
+        if not (span * (1.0 - self.at) > 0.0 or body.mass > 0.0):
+            raise EventRefusedError("at", f"nothing lies beyond the cut of end {self.end}'s sub-span")
+        return self.at * span
+
+
+def check_tether_left(spans: Sequence[float]) -> None:
+    """Refuse cuts that leave no tether at the facility: ``spans`` are both sub-spans' lengths after them, in m."""
+    if not sum(spans) > 0.0:
+        raise EventRefusedError("at", "the cuts leave no tether (both sub-spans cut at the facility)")
+
+
+def check_held_facility(axial_drive: bool) -> None:
+    """Refuse a cut of a tether the facility slides along: the cut's material coordinate would move under it."""
+    if axial_drive:
+        raise EventRefusedError("kind", "a sever needs the facility held on the tether (no axial drive)")
+
 
 def check_distinct_ends(ends: Sequence[int]) -> None:
     """Refuse an empty event group, or one that acts twice on the same end."""

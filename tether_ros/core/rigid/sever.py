@@ -13,7 +13,13 @@ from collections.abc import Sequence
 from dataclasses import replace
 
 from tether_ros.core.errors import EventRefusedError, ModelParameterError
-from tether_ros.core.physics.event_specs import EventKind, Sever, check_distinct_ends
+from tether_ros.core.physics.event_specs import (
+    EventKind,
+    Sever,
+    check_distinct_ends,
+    check_held_facility,
+    check_tether_left,
+)
 from tether_ros.core.physics.model import Configuration
 from tether_ros.core.physics.released import ReleasedBody
 from tether_ros.core.physics.tether import line_integral, line_moments
@@ -37,9 +43,7 @@ def cut_off_body(config: Configuration, state: MotionState, sever: Sever, body_i
     lower, upper = sorted((cut, tip))
     tether, body = config.model.tether, config.end_body(sever.end)
     line = line_moments(tether, lower, upper)
-    mass = line.mass + body.mass
-    if not mass > 0.0:
-        raise EventRefusedError("at", f"nothing lies beyond the cut of end {sever.end}'s sub-span")
+    mass = line.mass + body.mass  # > 0: apply_severs checked the cut (Sever.span_after)
     centre = (line.first_moment + body.mass * tip) / mass
     inertia = line_integral(tether, lower, upper, lambda u: (u - centre) ** 2) + body.mass * (tip - centre) ** 2
     position, velocity = _along_centre(state, centre)
@@ -83,8 +87,11 @@ def apply_severs(
     rounding; nothing is dissipated).
     """
     check_distinct_ends([sever.end for sever in severs])
-    if config.model.axial_drive:
-        raise EventRefusedError("kind", "a sever needs the facility held on the tether (no axial drive)")
+    check_held_facility(config.model.axial_drive)
+    spans = [config.end_coordinate(1) - state.z, state.z - config.end_coordinate(2)]
+    for sever in severs:
+        spans[sever.end - 1] = sever.span_after(spans[sever.end - 1], config.end_body(sever.end))
+    check_tether_left(spans)
     remaining = config
     departing: list[ReleasedBody] = []
     for sever in severs:

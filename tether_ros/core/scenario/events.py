@@ -2,11 +2,15 @@
 
 The core refuses an impossible event when its trigger comes (a loss of more than an end holds, a release of
 an end with no payload, a capture onto a held payload without ``add_mass``, a group acting twice on one
-end): the run then ends ``event_refused`` (exit 1) after everything before it has run. Where the schedule
-fixes the order, the same rules (:mod:`tether_ros.core.physics.event_specs`) are applied here to the masses alone,
+end, a cut with nothing beyond it or leaving no tether, a cut of a tether the facility slides along): the run
+then ends ``event_refused`` (exit 1) after everything before it has run. Where the schedule fixes the order,
+the same rules (:mod:`tether_ros.core.physics.event_specs`) are applied here to the masses and the
+sub-spans' lengths alone (the facility stays where it starts on the tether: a cut needs no axial drive),
 so such a scenario is refused at load (exit 2) naming the event:
 
-- within every group, whatever its trigger: its events act on distinct ends;
+- every sever that can come (its ``time`` within the run): not with the axial drive;
+- within every group, whatever its trigger: its events act on distinct ends; cuts of both roots leave no
+  tether, whatever came before;
 - the time-triggered groups in the order the run applies them (by time on the steps' nanosecond grid, then
   by first appearance, as :class:`~tether_ros.core.run.loop.Run` does), up to the first instant a root-triggered
   group (perigee, alignment) could fire, which is after its ``time``; those that come after the run's end
@@ -16,26 +20,40 @@ so such a scenario is refused at load (exit 2) naming the event:
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import TypeVar
 
 from tether_ros.core.errors import EventRefusedError
-from tether_ros.core.physics.event_specs import check_distinct_ends
+from tether_ros.core.physics.event_specs import Sever, check_distinct_ends, check_held_facility, check_tether_left
 from tether_ros.core.physics.model import EndBody
 from tether_ros.core.run.triggers import ARMING_DELAY_S, on_the_step_grid
 from tether_ros.core.scenario.keys import event_key
 from tether_ros.core.scenario.sections import Event, KeyedValueError
 
+_T = TypeVar("_T")
+_NO_BODY = EndBody(equipment_mass=0.0, payload_mass=0.0, radius=0.0)
 
-def check_event_order(bodies: tuple[EndBody, EndBody], events: Sequence[Event], duration: float) -> None:
+
+def check_event_order(
+    bodies: tuple[EndBody, EndBody],
+    spans: tuple[float, float],
+    events: Sequence[Event],
+    duration: float,
+    axial_drive: bool,
+) -> None:
     """Refuse (:class:`KeyedValueError` naming the event) what the schedule makes impossible, as above.
 
-    ``bodies`` are the end bodies at the start (end 1, end 2); ``duration`` the run's, in s.
+    ``bodies`` are the end bodies at the start (end 1, end 2), ``spans`` the sub-spans' material lengths from
+    the facility to each tip, in m; ``duration`` the run's, in s; ``axial_drive`` the scenario's.
     """
     groups: dict[str, list[Event]] = {}
     for event in events:
         groups.setdefault(event.group or event.id, []).append(event)
+        if isinstance(event.core(), Sever) and event.time <= duration:
+            _refused_as(event, check_held_facility, axial_drive)
     for name, members in groups.items():
-        _check_distinct_ends(name, members)
+        _check_group(name, members)
     earliest_root = min(
         (members[0].time + ARMING_DELAY_S for members in groups.values() if members[0].trigger != "time"),
         default=math.inf,
@@ -45,22 +63,57 @@ def check_event_order(bodies: tuple[EndBody, EndBody], events: Sequence[Event], 
         for order, members in enumerate(groups.values())
         if members[0].trigger == "time"
     ]
-    held = {1: bodies[0], 2: bodies[1]}
+    replay = _Replay({1: bodies[0], 2: bodies[1]}, {1: spans[0], 2: spans[1]})
     for time, _, members in sorted(timed, key=lambda item: (item[0], item[1])):
         if not (time < earliest_root and time <= duration):
             break
         for event in members:
-            core = event.core()
-            try:
-                held[core.end] = core.body_after(held[core.end])
-            except EventRefusedError as error:
-                raise KeyedValueError(event_key(event.id), f"at t = {event.time} s: {error.reason}") from None
+            replay.apply(event)
+        _refused_as(members[-1], check_tether_left, tuple(replay.spans.values()), f"at t = {members[-1].time} s: ")
 
 
-def _check_distinct_ends(name: str, members: Sequence[Event]) -> None:
+@dataclass
+class _Replay:
+    """The end bodies and sub-spans as the timed events leave them, and the cut that took each end's body."""
+
+    held: dict[int, EndBody]
+    spans: dict[int, float]
+    cut_by: dict[int, str] = field(default_factory=dict)
+
+    def apply(self, event: Event) -> None:
+        core = event.core()
+        end = core.end
+        try:
+            if isinstance(core, Sever):
+                self.spans[end] = core.span_after(self.spans[end], self.held[end])
+            self.held[end] = core.body_after(self.held[end])
+        except EventRefusedError as error:
+            reason = f"at t = {event.time} s: {error.reason}"
+            if end in self.cut_by:
+                what = "sub-span and body" if isinstance(core, Sever) else "body"
+                reason += f" (its {what} left with {self.cut_by[end]!r})"
+            raise KeyedValueError(event_key(event.id), reason) from None
+        if isinstance(core, Sever):
+            self.cut_by[end] = event.id
+
+
+def _refused_as(event: Event, rule: Callable[[_T], None], argument: _T, prefix: str = "") -> None:
+    try:
+        rule(argument)
+    except EventRefusedError as error:
+        raise KeyedValueError(event_key(event.id), f"{prefix}{error.reason}") from None
+
+
+def _check_group(name: str, members: Sequence[Event]) -> None:
     try:
         check_distinct_ends([event.end for event in members])
     except EventRefusedError as error:
         ends = [event.end for event in members]
         again = next(event for index, event in enumerate(members) if event.end in ends[:index])
         raise KeyedValueError(event_key(again.id), f"group {name!r}: {error.reason}") from None
+    cuts = [core for core in (event.core() for event in members) if isinstance(core, Sever)]
+    if len(cuts) == 2:
+        # Whatever the sub-spans were before (any lengths >= 0), the cuts leave at_1 l_1 + at_2 l_2 of them:
+        # none for certain when both cut at the root; the rule on spans of 1 m each tests exactly that.
+        _refused_as(members[-1], check_tether_left, tuple(cut.span_after(1.0, _NO_BODY) for cut in cuts),
+                    f"group {name!r}: ")  # fmt: skip

@@ -159,7 +159,11 @@ class Scenario(Section):
                     raise KeyedValueError(
                         f"{event_key(event.id)}.{key}", f"differs from {first.id!r} in the same group {event.group!r}"
                     )
-        check_event_order((self.ends.end1.core(), self.ends.end2.core()), self.events, self.duration)
+        coordinates = self.initial_state.coordinates
+        z = coordinates.z if coordinates is not None else 0.0  # the com_orbit form starts at the middle
+        spans = (self.tether.half_length - z, self.tether.half_length + z)
+        bodies = (self.ends.end1.core(), self.ends.end2.core())
+        check_event_order(bodies, spans, self.events, self.duration, self.axial_drive)
         return self
 
     def _check_rates(self) -> None:
