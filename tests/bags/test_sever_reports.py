@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
+from typing import Any
 
 import pytest
+import yaml
 
 from tether_ros.analysis.summary import cut_off_line, summarise
 from tether_ros.bags import topics
 from tether_ros.bags.tables import read_topic
+from tether_ros.core.constants import MU_EARTH_M3PS2
 from tether_ros.core.physics.event_specs import EventKind, Release, Sever
 from tether_ros.core.physics.orbits import EARTH_RADIUS_M
 from tether_ros.core.rigid.events import apply_releases, apply_severs
@@ -33,10 +37,70 @@ def test_the_summary_says_what_was_cut_when_where_and_the_debris_perigee_against
     assert "sever    break" in text
     assert "mass   -679.50 kg" in text
     assert (
-        "cut off at t = 0.000 s: the 19,695.0 m beyond u = 0 of end 1's sub-span with its end body, turning at "
-        "0.0011581 rad/s" in text
+        "cut off at t = 0.000 s: the 19,695.0 m beyond u = 0 of end 1's sub-span with its 518.0 kg end body, "
+        "turning at 0.0011581 rad/s" in text
     )
     assert "its perigee 312.4 km above the surface" in text
+
+
+def test_the_summary_s_cuts_say_what_broke_when_what_flew_off_and_how_the_rest_flies_on(tss1r_bag: Path) -> None:
+    text = summarise(tss1r_bag)
+    assert (
+        "  cuts of the tether:\n"
+        "    t = 0.000 s  break: cut end 1's sub-span at u = 0; cut off: break (679.5 kg from end 1, its perigee "
+        "312.4 km above the surface)\n"
+        "      the rest flies on: its centre of mass's perigee 294.4 km above the surface, apogee 295.0 km above the "
+        "surface\n"
+        "    debris: 1 piece; 1 with the perigee above the surface, 0 below it (they return to Earth)\n"
+    ) in text
+
+
+def _cut_variant(tmp_path: Path, name: str, **changes: Any) -> Path:
+    """A bag of v6_tss1r_cut changed by ``changes``: top-level keys, but ``tether`` and ``coordinates`` (the
+    initial state's) update those sections."""
+    document = yaml.safe_load((REPO_ROOT / "scenarios" / "v6_tss1r_cut.yaml").read_text(encoding="utf-8"))
+    document["initial_state"]["coordinates"].update(changes.pop("coordinates", {}))
+    document["tether"].update(changes.pop("tether", {}))
+    document.update(name=name, **changes)
+    scenario_path = tmp_path / f"{name}.yaml"
+    scenario_path.write_text(yaml.safe_dump(document, sort_keys=False), encoding="utf-8")
+    bag = tmp_path / name
+    run_headless(load_scenario(scenario_path), bag)
+    return bag
+
+
+def test_a_second_cut_of_an_end_is_said_to_cut_off_a_bare_piece_of_line(tmp_path: Path) -> None:
+    """The first cut took end 1's body: what the second cuts off is line alone (before, 'with its end body' too)."""
+    severs = [
+        {"id": name, "kind": "sever", "end": 1, "trigger": "time", "time": time, "at": 0.5}
+        for name, time in (("first", 10.0), ("second", 20.0))
+    ]
+    text = summarise(_cut_variant(tmp_path, "two_cuts", duration=100.0, events=severs))
+    assert "the 9,847.5 m beyond u = 0.5 of end 1's sub-span with its 518.0 kg end body, turning" in text
+    assert (
+        "the 4,923.8 m beyond u = 0.5 of end 1's sub-span, a bare piece of line (no body at that end), turning" in text
+    )
+    assert "    debris: 2 pieces; 2 with the perigee above the surface, 0 below it (they return to Earth)" in text
+
+
+def test_debris_cut_off_below_a_low_tether_is_counted_as_returning_to_earth(tmp_path: Path) -> None:
+    """At 110 km, the 40 km below the facility cut off at its root falls to a perigee inside the Earth."""
+    radius = EARTH_RADIUS_M + 110_000.0
+    bag = _cut_variant(
+        tmp_path,
+        "cut_down",
+        duration=600.0,
+        tether={"half_length": 20_000.0},
+        ends={
+            "end1": {"equipment_mass": 0.0, "payload_mass": 0.0, "radius": 0.0},
+            "end2": {"equipment_mass": 0.0, "payload_mass": 518.0, "radius": 0.8},
+        },
+        coordinates={"r": radius, "z": 19_988.0, "theta_dot": math.sqrt(MU_EARTH_M3PS2 / radius**3)},
+        events=[{"id": "drop", "kind": "sever", "end": 2, "trigger": "time", "time": 0.0, "at": 0.0}],
+    )
+    text = summarise(bag)
+    assert "drop: cut end 2's sub-span at u = 0; cut off: drop (845.9 kg from end 2, its perigee 110.9 km below" in text
+    assert "    debris: 1 piece; 0 with the perigee above the surface, 1 below it (they return to Earth)" in text
 
 
 def test_a_cut_off_body_whose_perigee_is_inside_the_earth_is_said_to_be_below_the_surface() -> None:

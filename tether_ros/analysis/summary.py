@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -16,14 +14,13 @@ from tether_ros.core.enumerations import EVENT_KINDS
 from tether_ros.core.physics.event_specs import BOTH_ENDS
 from tether_ros.core.physics.orbits import EARTH_RADIUS_M, MOON_ORBIT_RADIUS_M
 
+from .cuts import cut_lines, cut_off_line, end_body_before
 from .diagnostics import DIAGNOSTICS, CheckRecord, read_diagnostics
 from .flexible_summary import describe, flexible_summary, is_flexible
 from .recorded import RecordedScenario, completeness, recorded_scenario, released_body_name
 from .rigid_twin import RigidTwin, TwinBody, TwinNotRunError, rigid_twin
 from .strength import describe as describe_stress
 from .strength import root_stress
-
-METRES_PER_KM = 1000.0
 
 ROOT_STRESS_CHECK = "root_stress"
 WARN_KEY = "warn"
@@ -100,6 +97,8 @@ def summarise(bag: Path | str) -> str:
                 f"{row['spin_rate_before']:.7f} -> {row['spin_rate_after']:.7f} rad/s  "
                 f"dissipated {row['energy_dissipated']:.3e} J"
             )
+        released = read_topic(reader, RELEASED) if RELEASED in topics and topics[RELEASED].message_count else None
+        lines.extend(cut_lines(recorded_scenario(reader), events, released))
     flexible = flexible_summary(reader)
     if flexible is not None:
         lines.extend(describe(flexible))
@@ -119,6 +118,7 @@ def _released(reader: BagReader) -> list[str]:
     ids = released.column("id")
     scenario = recorded_scenario(reader)
     twin_lines, twin = _twin(reader, scenario)
+    events = read_topic(reader, EVENTS) if EVENTS in reader.topics and reader.topics[EVENTS].message_count else None
     lines = ["  released bodies (orbit at release):"]
     for body_id in dict.fromkeys(ids.tolist()):
         first = int(np.flatnonzero(ids == body_id)[0])
@@ -135,34 +135,13 @@ def _released(reader: BagReader) -> list[str]:
             f"  C3 {value['orbit.c3'] / 1e6:+.3f} km^2/s^2  ({fate})"
         )
         if float(value.get("length", 0.0)) > 0.0:
-            lines.append(f"      {cut_off_line(scenario, name, value, perigee)}")
+            end_body = end_body_before(events, str(body_id), int(value["end"]))
+            lines.append(f"      {cut_off_line(scenario, name, value, perigee, end_body)}")
         rigid = None if twin is None else twin.bodies.get(str(body_id))
         if rigid is not None:
             speed = math.hypot(float(value["velocity.x"]), float(value["velocity.y"]))
             lines.append(f"      {_against(apogee, bool(value['orbit.escape']), speed, rigid)}")
     return twin_lines + lines
-
-
-def cut_off_line(scenario: RecordedScenario, name: str, value: dict[str, Any], perigee_m: float) -> str:
-    """What a ``sever`` cut off (a body with a length): where, how long, its spin, its perigee against the surface."""
-    end = int(value["end"])
-    event = next(
-        (
-            item
-            for item in scenario.get("events") or []
-            if isinstance(item, Mapping) and item.get("id") == name and item.get("kind") == "sever"
-        ),
-        None,
-    )
-    at = event.get("at") if event is not None else None
-    where = f"beyond u = {at:g} of end {end}'s sub-span" if isinstance(at, int | float) else f"of end {end}'s sub-span"
-    altitude = (perigee_m - EARTH_RADIUS_M) / METRES_PER_KM
-    surface = f"{altitude:,.1f} km above the surface" if altitude >= 0.0 else f"{-altitude:,.1f} km below the surface"
-    return (
-        f"cut off at t = {float(value['release_time']):,.3f} s: the {float(value['length']):,.1f} m {where} with "
-        f"its end body, turning at {float(value['attitude_rate']):.7f} rad/s, carrying {float(value['energy']):.6e} J; "
-        f"its perigee {surface}"
-    )
 
 
 def _moons(apogee_m: float) -> str:
