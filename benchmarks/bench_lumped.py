@@ -76,15 +76,19 @@ class LumpedPath:
     label: str
     kernels: LumpedKernels
     default: bool = False
+    cvode_bdf: bool = False
+    """CVODE's BDF with its band solver at the scenario's own tolerances (today's path's, like for like)."""
 
 
 PATHS = (
     LumpedPath("today (Python kernels)", LumpedKernels.PYTHON),
     LumpedPath("compiled kernels", LumpedKernels.COMPILED),
     LumpedPath("the lumped default (compiled, LUMPED_INTEGRATOR_DEFAULT)", LumpedKernels.COMPILED, default=True),
+    LumpedPath("compiled, CVODE_BDF band at today's tolerances", LumpedKernels.COMPILED, cvode_bdf=True),
 )
 """Flown side by side on the day and on demo_flexible; the first is the ratios' baseline (issue 25's today: the
 Python kernels under the day's BDF at 1e-6, and under demo_flexible's DOP853)."""
+CVODE_AT_OWN_TOLERANCES = {"method": "CVODE_BDF", "linear_solver": "band"}
 DAY_S = 86_400.0
 SPANS_S = {10: DAY_S, 20: 7_200.0, 40: 3_600.0}
 """Simulated span per segment count: the day at N = 10 (the goal's), shorter spans for 20 and 40 to keep the
@@ -220,7 +224,10 @@ def flown(label: str, scenario: Scenario, segments: int, kernels: LumpedKernels 
 
 
 def along(path: LumpedPath, scenario: Scenario, default: dict[str, Any] | None) -> Scenario:
-    """``scenario`` with ``default`` as its integrator on a default path (None: the scenario's own)."""
+    """``scenario`` with ``default`` as its integrator on a default path (None: the scenario's own), or with
+    CVODE's BDF at its own tolerances."""
+    if path.cvode_bdf:
+        return with_integrator(scenario, {**scenario.integrator.model_dump(), **CVODE_AT_OWN_TOLERANCES})
     if not path.default or default is None:
         return scenario
     return with_integrator(scenario, {**scenario.integrator.model_dump(), **default})
@@ -243,12 +250,15 @@ def side_by_side() -> tuple[list[Timing], list[Timing]]:
     path_ratios(f"the day (N = 10, today {LUMPED_INTEGRATOR['method']} at 1e-6, damping {DAMPING_RATIO})", day)
     path_ratios(f"demo_flexible (first {DEMO_SPAN_S:g} s of 9,000, its own {demo.integrator.method})", flexible)
     for name, timings, goal in (("the day", day, DAY_GOAL_RATIO), ("demo_flexible", flexible, DEMO_GOAL_RATIO)):
-        today, new = timings[0], timings[-1]
-        met = "met" if new.real_time >= goal * today.real_time else "NOT met"
-        print(f"goal: {name} at {goal:g}x today's path: {new.real_time / today.real_time:.2f}x: {met}")
-    new_day = day[-1]
-    met = "met" if new_day.real_time >= DAY_GOAL_REAL_TIME else "NOT met"
-    print(f"goal: the day at {DAY_GOAL_REAL_TIME:,.0f}x real time (on a quiet core): {new_day.real_time:,.0f}x: {met}")
+        today = timings[0]
+        for path, new in zip(PATHS[1:], timings[1:], strict=True):
+            times = new.real_time / today.real_time
+            verdict = "met" if times >= goal else "NOT met"
+            print(f"goal: {name} at {goal:g}x today's path, {path.label}: {times:.2f}x: {verdict}")
+    for path, new_day in zip(PATHS[1:], day[1:], strict=True):
+        met = "met" if new_day.real_time >= DAY_GOAL_REAL_TIME else "NOT met"
+        print(f"goal: the day at {DAY_GOAL_REAL_TIME:,.0f}x real time (on a quiet core), {path.label}: "
+              f"{new_day.real_time:,.0f}x: {met}")  # fmt: skip
     return day, flexible
 
 
