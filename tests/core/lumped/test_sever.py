@@ -176,16 +176,16 @@ def test_a_lumped_cut_outside_its_sub_span_is_refused_at_load_naming_at(at: floa
         load_scenario_text(f8_with([sever_event("cut", 1, at, 1.0)]), "f8.yaml")
 
 
-def test_a_cut_of_an_end_already_cut_at_its_root_is_refused_at_load_naming_the_later_cut_s_at() -> None:
+def test_a_cut_of_an_end_already_cut_at_its_root_is_refused_at_load_naming_the_later_cut() -> None:
     text = f8_with([sever_event("first", 1, 0.0, 1.0), sever_event("again", 1, 0.5, 2.0)])
     with pytest.raises(ScenarioError) as refused:
         build_run(load_scenario_text(text, "f8.yaml"), "f8.yaml")
     assert str(refused.value) == (
-        "f8.yaml: events[again].at: at t = 2.0 s: end 1's sub-span was cut at its root by event 'first': nothing "
-        "is left to cut"
+        "f8.yaml: events[again]: at t = 2.0 s: nothing lies beyond the cut of end 1's sub-span (its sub-span and "
+        "body left with 'first')"
     )
     text = f8_with([sever_event("first", 1, 0.0, 1.0), sever_event("last", 2, 0.0, 2.0)])
-    with pytest.raises(ScenarioError, match=r"events\[last\]\.at: .*leaves no tether"):
+    with pytest.raises(ScenarioError, match=r"events\[last\]: .*no tether"):
         build_run(load_scenario_text(text, "f8.yaml"), "f8.yaml")
     later = f8_with([sever_event("first", 1, 0.5, 1.0), sever_event("again", 1, 0.5, 2.0)])
     assert len(build_run(load_scenario_text(later, "f8.yaml"), "f8.yaml").events) == 2  # a cut of what is left
