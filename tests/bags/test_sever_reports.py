@@ -152,7 +152,7 @@ def test_a_lumped_cut_s_reports_say_what_flew_off_and_its_broken_segment_carries
     """f8_spinning_cut: end 1's sub-span of 10 segments cut at u = 0.5, its 6th segment (index 15) broken."""
     text = summarise(lumped_cut_bag)
     assert "sever    cut" in text
-    assert "cut off at t = 1.000 s: the 4,500.0 m beyond u = 0.5 of end 1's sub-span with its end body" in text
+    assert "cut off at t = 1.000 s: the 4,500.0 m beyond u = 0.5 of end 1's sub-span with its 700.0 kg end body" in text
     released = read_topic(lumped_cut_bag, topics.RELEASED)
     assert set(released.column("id")) == {"cut.end1"}
     assert float(released.column("length")[0]) == pytest.approx(4500.0, rel=1e-12)

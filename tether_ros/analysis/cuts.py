@@ -16,6 +16,7 @@ import numpy as np
 from tether_ros.bags.tables import TopicTable
 from tether_ros.core.physics.event_specs import EVENT_KIND_TABLE
 from tether_ros.core.physics.orbits import EARTH_RADIUS_M
+from tether_ros.core.run.breaking import STRENGTH_BREAK_ID
 
 from .recorded import RecordedScenario, released_body_name
 
@@ -33,6 +34,8 @@ class Piece:
     mass_kg: float
     perigee_m: float
     apogee_m: float
+    length_m: float = 0.0
+    """Of the tether it carries (0: a point)."""
 
     @property
     def returns(self) -> bool:
@@ -75,6 +78,7 @@ def cut_pieces(row: Mapping[str, Any], released: TopicTable | None) -> list[Piec
                 float(released.column("mass")[first]),
                 float(released.column("orbit.perigee_radius")[first]),
                 float(released.column("orbit.apogee_radius")[first]),
+                float(released.column("length")[first]) if "length" in released.columns else 0.0,
             )
         )
     return pieces
@@ -87,9 +91,15 @@ def cut_lines(scenario: RecordedScenario, events: TopicTable, released: TopicTab
         return []
     lines = ["  cuts of the tether:"]
     pieces: list[Piece] = []
+    extents = {end: float(_tether(scenario).get("half_length", 0.0)) for end in ENDS}
     for row in rows:
         cut = cut_pieces(row, released)
         pieces += cut
+        breaks = []
+        for piece in cut:
+            extents[piece.end] -= piece.length_m
+            if str(row["id"]).startswith(STRENGTH_BREAK_ID):
+                breaks.append(strength_words(scenario, piece.end, extents[piece.end]))
         left = ", ".join(
             f"{released_body_name(scenario, piece.id, piece.end)} ({piece.mass_kg:,.1f} kg from end {piece.end}, "
             f"its perigee {surface_words(piece.perigee_m)})"
@@ -99,6 +109,7 @@ def cut_lines(scenario: RecordedScenario, events: TopicTable, released: TopicTab
         lines.append(
             f"    t = {float(row['time']):,.3f} s  {row['id']}: {where}; cut off: {left or 'nothing recorded'}"
         )
+        lines.extend(f"      {words}" for words in breaks)
         lines.append(f"      the rest flies on: its centre of mass's {rest}")
     down = sum(piece.returns for piece in pieces)
     plural = "s" if len(pieces) != 1 else ""
@@ -107,6 +118,33 @@ def cut_lines(scenario: RecordedScenario, events: TopicTable, released: TopicTab
         f"{down} below it (they return to Earth)"
     )
     return lines
+
+
+def _tether(scenario: RecordedScenario) -> Mapping[str, Any]:
+    tether = scenario.get("tether")
+    return tether if isinstance(tether, Mapping) else {}
+
+
+LUMPED_SEGMENTS_DEFAULT = 10
+"""``tether.segments`` when a lumped scenario leaves it out (``LumpedSettings``)."""
+
+
+def strength_words(scenario: RecordedScenario, end: int, middle_m: float) -> str:
+    """A break at strength (``tether.break_at_strength``): which segment of end ``end``'s sub-span broke (its
+    middle ``middle_m`` from the facility, the cut piece's length off what was left) and the stress it broke at,
+    the strength: the run breaks a segment where its stress reaches it (to the trigger's rounding)."""
+    tether = _tether(scenario)
+    taper = tether.get("taper")
+    strength = tether.get("strength") or (taper.get("strength") if isinstance(taper, Mapping) else None)
+    count = int(tether.get("segments") or LUMPED_SEGMENTS_DEFAULT)
+    rest = float(tether.get("half_length", 0.0)) / count
+    index = int(middle_m // rest) if rest > 0.0 else 0
+    stress = f"{float(strength) / 1e9:,.4g} GPa" if isinstance(strength, int | float) else "its strength"
+    return (
+        f"the line broke at its strength: end {end}'s segment {index + 1} of {count} from the root "
+        f"(u = {index * rest:,.1f} to {(index + 1) * rest:,.1f} m from the facility), its stress reaching "
+        f"{stress} (tether.break_at_strength)"
+    )
 
 
 def _apsides(row: Mapping[str, Any], orbit: str) -> str:

@@ -28,6 +28,7 @@ from tether_ros import cdr, convert
 from tether_ros.core.physics.event_specs import EventKind
 from tether_ros.core.physics.model import ActuatorLimits
 from tether_ros.core.records.reports import EventReport
+from tether_ros.core.run.breaking import STRENGTH_BREAK_ID
 from tether_ros.nodes.common import NodeConfigurationError, declare
 
 DIAGNOSTICS_TOPIC = "/diagnostics"
@@ -125,7 +126,7 @@ def cut_statuses(node_name: str, reports: Iterable[EventReport]) -> list[Status]
             node_name,
             TETHER_CUT_CHECK,
             ERROR_LEVEL,
-            f"the tether was cut at t = {report.time:.6f} s: {-report.mass_change:,.3f} kg left from "
+            f"the tether {_cut_words(report)} at t = {report.time:.6f} s: {-report.mass_change:,.3f} kg left from "
             f"end {report.end} as {report.released_body_id!r}",
             time=report.time,
             mass=-report.mass_change,
@@ -133,6 +134,11 @@ def cut_statuses(node_name: str, reports: Iterable[EventReport]) -> list[Status]
         for report in reports
         if report.kind is EventKind.SEVER
     ]
+
+
+def _cut_words(report: EventReport) -> str:
+    """How the tether came apart: a scenario's cut, or a break at its strength (``tether.break_at_strength``)."""
+    return "broke at its strength" if report.id.startswith(STRENGTH_BREAK_ID) else "was cut"
 
 
 def ratio_status(node_name: str, check: str, threshold: Threshold, value: float, what: str) -> Status:

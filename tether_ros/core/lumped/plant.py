@@ -35,6 +35,7 @@ from tether_ros.core.lumped.outputs import (
 )
 from tether_ros.core.lumped.settings import LumpedKernels, LumpedParameterError, LumpedSettings
 from tether_ros.core.lumped.shape import TetherShapeRecord, tether_shape
+from tether_ros.core.lumped.strength import break_at, overstress, weakest
 from tether_ros.core.physics.event_specs import PayloadEvent, handler_of, kinds_of
 from tether_ros.core.physics.model import Configuration
 from tether_ros.core.records.arrays import FloatArray
@@ -52,6 +53,7 @@ from tether_ros.core.run.plant import (
     Vectors,
     check_actuator_limits,
 )
+from tether_ros.core.run.triggers import ConditionTrigger
 
 COMPILED_PACKAGE = "tether_ros.core.lumped.compiled"
 """Imported on a compiled plant's first use only: it imports numba, which the rigid model never needs."""
@@ -207,6 +209,22 @@ class LumpedPlant:
     def apply(self, state: LumpedState, events: Sequence[PayloadEvent], event_id: str = "") -> Outcome[LumpedState]:
         impulse = handler_of(LUMPED_EVENTS, events, event_id, "lumped")
         return impulse(self, state, events, event_id)
+
+    @cached_property
+    def _strength_watch(self) -> ConditionTrigger | None:
+        strength = self.settings.breaking_stress
+        if strength is None:
+            return None
+        return ConditionTrigger(lambda state: overstress(self, state, strength), direction=1)
+
+    def strength_watch(self) -> ConditionTrigger | None:
+        """The tether's largest stress reaching ``settings.breaking_stress`` (``core/run/breaking.py``)."""
+        return self._strength_watch
+
+    def strength_breaks(self, state: LumpedState) -> tuple[PayloadEvent, ...]:
+        """The cut of the segment with the largest stress at ``state`` (:mod:`~tether_ros.core.lumped.strength`)."""
+        segment, _ = weakest(self, state)
+        return (break_at(self.chain, segment),)
 
     @cached_property
     def _last_sums(self) -> dict[str, Any]:

@@ -51,6 +51,8 @@ class LumpedSettings:
     root_damping: float | None = None
     """N m s/rad, of each root clamp; None: :func:`~tether_ros.core.lumped.chain.default_root_damping`, which
     damps the rotor and the root segments' swing on the clamps (give 0 for an undamped clamp)."""
+    breaking_stress: float | None = None
+    """Pa, the stress at which a segment breaks (``tether.break_at_strength``, :mod:`~.strength`); None: never."""
 
     def __post_init__(self) -> None:
         segments = self.segments
@@ -70,3 +72,5 @@ class LumpedSettings:
             raise LumpedParameterError("tether.root_stiffness", self.root_stiffness, "must be > 0")
         if self.root_damping is not None and _number("tether.root_damping", self.root_damping) < 0.0:
             raise LumpedParameterError("tether.root_damping", self.root_damping, "must be >= 0")
+        if self.breaking_stress is not None and not _number("tether.break_at_strength", self.breaking_stress) > 0.0:
+            raise LumpedParameterError("tether.break_at_strength", self.breaking_stress, "needs a strength > 0, Pa")

@@ -21,6 +21,7 @@ from tether_ros.core.scenario.bounds import (
     MAX_ROOT_DAMPING_NMSPRAD,
     MAX_ROOT_STIFFNESS_NMPRAD,
     MAX_SEGMENTS,
+    MAX_STRENGTH_PA,
     MAX_YOUNGS_MODULUS_PA,
     MIN_YOUNGS_MODULUS_PA,
 )
@@ -66,6 +67,11 @@ class LumpedTether(Tether):
     """N m/rad, the root clamp's spring; the model's default when left out."""
     root_damping: Annotated[float, Field(le=MAX_ROOT_DAMPING_NMSPRAD, allow_inf_nan=False)] | None = None
     """N m s/rad, the root clamp's damper; the model's default when left out."""
+    break_at_strength: bool = False
+    """A segment whose stress reaches the line's strength breaks there and then, as a cut (docs/flexible.md
+    section 3); off by default: the line then carries any tension."""
+    strength: Annotated[float, Field(gt=0.0, le=MAX_STRENGTH_PA, allow_inf_nan=False)] | None = None
+    """Pa, what the line breaks at (with ``break_at_strength``); the taper's strength when left out."""
 
     @model_validator(mode="after")
     def _a_modulus(self) -> LumpedTether:
@@ -73,12 +79,35 @@ class LumpedTether(Tether):
             raise KeyedValueError(
                 "youngs_modulus", "missing required key: a lumped tether (model: lumped) needs its modulus, Pa"
             )
+        if self.break_at_strength and self.strength is None and self.taper is None:
+            raise KeyedValueError(
+                "strength", "missing: break_at_strength needs the line's strength, Pa (or a taper, whose it takes)"
+            )
+        if self.strength is not None and not self.break_at_strength:
+            raise KeyedValueError(
+                "strength", "is read only with break_at_strength: true (the stress a segment breaks at)"
+            )
         return self
+
+    @property
+    def breaking_stress(self) -> float | None:
+        """Pa, the stress a segment breaks at: None unless ``break_at_strength``."""
+        if not self.break_at_strength:
+            return None
+        if self.strength is not None:
+            return self.strength
+        assert self.taper is not None  # _a_modulus
+        return self.taper.strength
 
     def settings(self) -> LumpedSettings:
         """The model's settings: the keys the scenario gives, the model's defaults for the others."""
-        own = (name for name in type(self).model_fields if name not in Tether.model_fields)
-        return LumpedSettings(**{key: value for key in own if (value := getattr(self, key)) is not None})
+        own = (name for name in type(self).model_fields if name not in {*Tether.model_fields, *BREAK_KEYS})
+        keys = {key: value for key in own if (value := getattr(self, key)) is not None}
+        return LumpedSettings(**keys, breaking_stress=self.breaking_stress)
+
+
+BREAK_KEYS = ("break_at_strength", "strength")
+"""The section's keys that make :attr:`LumpedSettings.breaking_stress`."""
 
 
 def build(section: LumpedTether, configuration: Configuration, start: StartingMotion) -> tuple[Plant[Any], Any]:

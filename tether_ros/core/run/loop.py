@@ -22,12 +22,13 @@ from tether_ros.core.records.controls import Controls
 from tether_ros.core.records.outputs import TetherOutputs
 from tether_ros.core.records.reports import EventReport
 from tether_ros.core.records.start import StartingMotion
+from tether_ros.core.run.breaking import BreakingPlant, break_id
 from tether_ros.core.run.control import ControlInputs, ControllerConfig
 from tether_ros.core.run.integrator import Stepper, StepStatus
 from tether_ros.core.run.plant import Plant
 from tether_ros.core.run.schedule import EventGroup, joined
 from tether_ros.core.run.settings import IntegratorSettings, RunSettings
-from tether_ros.core.run.triggers import TimeTrigger, first_triggers
+from tether_ros.core.run.triggers import ConditionTrigger, TimeTrigger, first_triggers
 
 STEP_COUNT_ROUNDING = 1e-9
 """Control steps a duration may exceed a whole number of by rounding and still count as that number
@@ -153,6 +154,8 @@ class Run:
     """What ended the run's integration (status INTEGRATION_FAILED): when, why, and the state there."""
     burst_after: list[float] = field(default_factory=list)
     """s, when the event groups whose shape burst is not over yet were applied."""
+    breaks: int = 0
+    """Breaks of the line at its strength so far (``core/run/breaking.py``)."""
     _stepper: Stepper[Any] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -162,6 +165,10 @@ class Run:
         self.pending = []
         if self.schedule_scenario_events:
             self.schedule(self.setup.events)
+
+    def _strength_watch(self) -> ConditionTrigger | None:
+        """The plant's watch for a break at its strength, if it has one (the same object while the plant is)."""
+        return self.plant.strength_watch() if isinstance(self.plant, BreakingPlant) else None
 
     def schedule(self, groups: Sequence[EventGroup]) -> None:
         """Schedule event groups; one with the id of a pending group joins it (keeping its trigger).
@@ -215,7 +222,9 @@ class Run:
         samples: list[Sample] = []
         resume = False
         while True:
-            triggers = first_triggers([group.trigger for group in self.pending])  # cheap in their number
+            watch = self._strength_watch()
+            scheduled = [group.trigger for group in self.pending] + ([] if watch is None else [watch])
+            triggers = first_triggers(scheduled)  # cheap in their number
             inside = self._burst_times(self.state.time, target_s)
             try:
                 result = self._stepper.step(
@@ -239,8 +248,13 @@ class Run:
                 self.status = RunStatus.END_STOP
                 self.end_stop_side = result.end_stop
                 break
-            group = next(group for group in self.pending if group.trigger is result.trigger)
-            self.pending.remove(group)
+            if watch is not None and result.trigger is watch:  # the line broke at its strength
+                assert isinstance(self.plant, BreakingPlant)
+                group = EventGroup(break_id(self.breaks), watch, tuple(self.plant.strength_breaks(self.state)))
+                self.breaks += 1
+            else:
+                group = next(group for group in self.pending if group.trigger is result.trigger)
+                self.pending.remove(group)
             try:
                 outcome = self.plant.apply(self.state, group.events, group.id)
             except EventRefusedError as error:
