@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from tether_ros.validation import (
     beyond_break,
+    beyond_cut,
     beyond_flexible,
     beyond_libration,
     beyond_release,
@@ -19,5 +20,6 @@ CASES: tuple[CaseDefinition, ...] = (
     *beyond_throw.CASES,
     *beyond_flexible.CASES,
     *beyond_break.CASES,
+    *beyond_cut.CASES,
 )
 ORDER: tuple[str, ...] = tuple(case.case_id for case in CASES)
