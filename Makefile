@@ -4,7 +4,8 @@
 #   make test-fast  venv + lint + mypy + the tests that are neither slow nor ros (no build, no DDS)
 #   make lint       ruff, then lint-imports: the import contracts of pyproject.toml ([tool.importlinter]:
 #                   the layers of tether_ros, no rclpy below the nodes, nothing of tests/ in the package)
-#   make build      .venv with pinned versions, then tether_msgs and tether_ros built into install/
+#   make build      .venv with pinned versions, then tether_msgs and tether_ros built into install/, and the
+#                   lumped model's kernels compiled into numba's cache
 #   make bench      run every benchmarks/bench_*.py
 #   make demo       the cislunar exchange of scenarios/demo.yaml through every node into bags/demo
 #   make sweep-demo 40 cases of the demo's Monte Carlo (sweeps/demo_monte_carlo.yaml) on Dask into bags/sweep_demo
@@ -81,7 +82,7 @@ ifeq ($(wildcard install/tether_ros/lib/tether_ros/tether),)
 endif
 
 venv: $(STAMPS)/venv
-build: $(STAMPS)/tether_ros
+build: $(STAMPS)/tether_ros $(STAMPS)/kernels
 
 $(STAMPS)/venv: $(REQUIREMENTS)
 	@mkdir -p $(STAMPS)
@@ -109,6 +110,17 @@ $(STAMPS)/tether_msgs: $(STAMPS)/venv $(MSG_INPUTS) | $(VENV_SETUP_SCRIPTS)
 $(STAMPS)/tether_ros: $(STAMPS)/tether_msgs $(PKG_INPUTS)
 	@echo "make: colcon build tether_ros (--symlink-install)"
 	@$(UNDERLAY_ENV) && $(COLCON_BUILD) --packages-select tether_ros --symlink-install || $(call colcon_failed,tether_ros)
+	@touch $@
+
+# The lumped model's numba kernels compiled into their cache (tether_ros/core/lumped/prewarm.py; docs/performance.md),
+# so that the first lumped run loads them instead of compiling them; again when their sources change. It runs in
+# install/, so that it imports tether_ros from the workspace as the `tether` tool does (numba keys a cache directory
+# of its own, NUMBA_CACHE_DIR, by the source's path). A failure only says so: the first lumped run compiles them.
+KERNEL_INPUTS := tether_ros/core/lumped/prewarm.py $(wildcard tether_ros/core/lumped/compiled/*.py)
+$(STAMPS)/kernels: $(STAMPS)/tether_ros $(KERNEL_INPUTS)
+	@echo "make: compiling the lumped model's kernels into numba's cache (10 to 30 s)"
+	@$(ENV) && cd install && flock $(ROOT)/$(STAMPS)/build.lock python -m tether_ros.core.lumped.prewarm || \
+	    echo "make: compiling the lumped kernels failed (above); the first lumped run will compile them" >&2
 	@touch $@
 
 # lint-imports reads pyproject.toml and finds tether_ros in this directory; --no-cache: it takes a second.
