@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -28,10 +28,20 @@ from tether_ros.core.physics.model import Configuration
 from tether_ros.core.physics.released import ReleasedBody
 from tether_ros.core.physics.velocities import payload_velocity_at
 from tether_ros.core.records.reports import EventReport, EventSide, report_event
-from tether_ros.core.run.plant import Outcome
+from tether_ros.core.run.plant import Outcome, Plant
 
-if TYPE_CHECKING:
-    from tether_ros.core.lumped.plant import LumpedPlant
+
+class EventPlant(Plant[LumpedState], Protocol):
+    """What an event takes of the lumped plant (``plant.LumpedPlant``, which imports this module): its chain and
+    bodies, and the plant again on the bodies after the event."""
+
+    @property
+    def chain(self) -> Chain: ...
+
+    @property
+    def configuration(self) -> Configuration: ...
+
+    def after(self, configuration: Configuration) -> EventPlant: ...
 
 
 @dataclass(frozen=True)
@@ -137,7 +147,7 @@ def apply_releases(
 
 
 def capture_outcome(
-    plant: LumpedPlant, state: LumpedState, captures: Sequence[Capture], event_id: str = ""
+    plant: EventPlant, state: LumpedState, captures: Sequence[Capture], event_id: str = ""
 ) -> Outcome[LumpedState]:
     """The plant, the state and the report after ``captures`` (:func:`apply_captures`)."""
     configuration, after, dissipated = apply_captures(plant.chain, plant.configuration, state, captures)
@@ -154,7 +164,7 @@ def capture_outcome(
 
 
 def release_outcome(
-    plant: LumpedPlant, state: LumpedState, releases: Sequence[Release], event_id: str = ""
+    plant: EventPlant, state: LumpedState, releases: Sequence[Release], event_id: str = ""
 ) -> Outcome[LumpedState]:
     """The plant, the state, the report and the departing bodies after ``releases`` (:func:`apply_releases`)."""
     configuration, after, departing = apply_releases(plant.chain, plant.configuration, state, releases, event_id)
@@ -171,7 +181,7 @@ def release_outcome(
     return Outcome(later, after, report, departing)
 
 
-LUMPED_EVENTS: dict[type, Callable[[LumpedPlant, LumpedState, Sequence[Any], str], Outcome[LumpedState]]] = {
+LUMPED_EVENTS: dict[type, Callable[[EventPlant, LumpedState, Sequence[Any], str], Outcome[LumpedState]]] = {
     Capture: capture_outcome,
     Release: release_outcome,
 }
