@@ -271,7 +271,7 @@ def test_every_import_and_module_run_in_a_page_s_examples_resolves(page: Path) -
         "TetherModel",
         "LumpedPlantState",
         "TetherModel.earth",
-        "tether_ros.core.run.control.unstable_gain",
+        "tether_ros.core.run.feedback.unstable_gain",
     ],
 )
 def test_a_path_or_a_name_that_moved_is_stale(span: str) -> None:
@@ -294,7 +294,7 @@ def test_a_path_or_a_name_that_moved_is_stale(span: str) -> None:
         "scenario.sections.CORE_KEYS",
         "convert.state_fields",
         "plant.Capability",
-        "tether_ros.core.run.control.unstable_gains",
+        "tether_ros.core.run.feedback.unstable_gains",
         "tests.support.damage",
         "tether.model",
         "np.where",

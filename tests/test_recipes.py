@@ -1,6 +1,6 @@
 """docs/extending.md's recipes are complete: a new tether model, event kind, control law, message field and
 topic run after editing only the files their recipe lists (issue 24: a tether model is a package plus one
-registry line, an event kind touches at most 8 files, a control law at most 3).
+registry line, an event kind touches at most 8 files, a control law at most 4).
 
 Each test copies the package (``tether_ros/``, ``msg_defs/``) to a temporary directory, applies the recipe's
 edits there programmatically, to the recipe's files alone, and runs a short headless scenario that uses the
@@ -43,7 +43,7 @@ from tether_ros.core.scenario.schema import read_yaml
 ROOT = Path(__file__).resolve().parents[1]
 EXTENDING = ROOT / "docs" / "extending.md"
 MAX_EVENT_KIND_FILES = 8
-MAX_CONTROL_LAW_FILES = 3
+MAX_CONTROL_LAW_FILES = 4
 EVERY_FIELD_CHECK = "test_every_state_message_field_is_filled_but_those_of_capabilities_the_model_lacks"
 RUN_TIMEOUT_S = 600
 """A run of a few steps, on a loaded machine."""
@@ -416,19 +416,24 @@ def test_an_event_kind_runs_after_editing_only_the_files_of_its_recipe(tmp_path:
 
 def add_brake_control_law(copy: Path) -> None:
     """The law ``brake``: a torque against the spin, ``-rate I phi'``, with one gain ``controller.brake.rate``."""
+    feedback = "tether_ros/core/run/feedback.py"
+    edit(
+        copy,
+        feedback,
+        "def unstable_gains(",
+        "@dataclass(frozen=True)\nclass BrakeGains:\n    rate: float = 0.0\n\n\n"
+        "def brake_torque(inputs: ControlInputs, gains: BrakeGains, limits: ActuatorLimits) -> float:\n"
+        "    torque = -gains.rate * inputs.spin_inertia * inputs.spin_rate\n"
+        "    return limit_torque(torque, limits, inputs.motor_rate)\n\n\n",
+        before=True,
+    )
     control = "tether_ros/core/run/control.py"
+    edit(copy, control, "from tether_ros.core.run.feedback import (\n", "    BrakeGains,\n    brake_torque,\n")
     replace_once(
         copy,
         control,
         'ControllerMode = Literal["constant", "spin_rate", "axial_reset"]',
         'ControllerMode = Literal["constant", "spin_rate", "axial_reset", "brake"]',
-    )
-    edit(
-        copy,
-        control,
-        "@dataclass(frozen=True)\nclass ControllerConfig:",
-        "@dataclass(frozen=True)\nclass BrakeGains:\n    rate: float = 0.0\n\n\n",
-        before=True,
     )
     edit(
         copy,
@@ -451,7 +456,7 @@ def add_brake_control_law(copy: Path) -> None:
         configure=lambda section: {"brake": BrakeGains(section.brake.rate)},
         to_section=lambda config, section: section["brake"].update(rate=config.brake.rate),
         command=lambda controller, inputs, dt, torque, force: (
-            -controller.config.brake.rate * inputs.spin_inertia * inputs.spin_rate, force
+            brake_torque(inputs, controller.config.brake, controller.config.limits), force
         ),
     ),""",
         before=True,

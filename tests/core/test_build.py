@@ -14,7 +14,7 @@ from tether_ros.core.rigid.outputs import derived_outputs
 from tether_ros.core.rigid.start import motion_state
 from tether_ros.core.run import build
 from tether_ros.core.run.build import build_run
-from tether_ros.core.run.control import ControlError
+from tether_ros.core.run.feedback import ControlError
 from tether_ros.core.scenario.schema import ScenarioError, load_scenario, parse_scenario
 
 SCENARIOS = sorted((Path(__file__).resolve().parents[2] / "scenarios").glob("*.yaml"))

@@ -10,15 +10,13 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from tether_ros.core.run.control import (
-    LAWS,
+from tether_ros.core.physics.model import ActuatorLimits
+from tether_ros.core.run.control import LAWS, Controller, ControllerConfig
+from tether_ros.core.run.feedback import (
     SPIN_LOOP_GAIN_LIMIT,
-    ActuatorLimits,
     AxialResetGains,
     ControlError,
     ControlInputs,
-    Controller,
-    ControllerConfig,
     SpinRateGains,
     axial_reset_force,
     axial_reset_target_z,

@@ -15,7 +15,7 @@ import pytest
 
 from tether_ros.core.constants import MU_EARTH_PAPERS_M3PS2
 from tether_ros.core.physics import model
-from tether_ros.core.run import control
+from tether_ros.core.run import control, feedback
 from tether_ros.core.run.build import build_run
 from tether_ros.core.run.loop import RunSetup
 from tether_ros.core.run.settings import IntegratorSettings, RunSettings
@@ -58,7 +58,7 @@ BUILT: dict[str, tuple[Callable[[RunSetup], Any], type[Any], set[str]]] = {
     "controller": (lambda run: run.controller, control.ControllerConfig, {"modes", "motor_torque", "axial_force"}),
     "axial_reset": (
         lambda run: run.controller.axial_reset,
-        control.AxialResetGains,
+        feedback.AxialResetGains,
         {"natural_frequency", "damping_ratio"},
     ),
     "publish": (
@@ -89,10 +89,10 @@ def test_a_run_built_from_a_scenario_that_leaves_keys_out_holds_the_core_s_defau
 def test_spin_rate_gains_left_out_are_the_core_s() -> None:
     document = MINIMAL + "controller: {modes: [spin_rate], spin_rate: {target_spin_rate: 0.01}}\n"
     gains = build_run(load_scenario_text(document)).controller.spin_rate
-    assert isinstance(gains, control.SpinRateGains)
+    assert isinstance(gains, feedback.SpinRateGains)
     assert (gains.target_tip_speed, gains.bandwidth) == (
-        core_defaults(control.SpinRateGains)["target_tip_speed"],
-        core_defaults(control.SpinRateGains)["bandwidth"],
+        core_defaults(feedback.SpinRateGains)["target_tip_speed"],
+        core_defaults(feedback.SpinRateGains)["bandwidth"],
     )
 
 

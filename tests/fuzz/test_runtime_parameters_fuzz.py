@@ -24,7 +24,8 @@ from hypothesis import strategies as st
 
 from tether_ros.core.records.controls import Controls
 from tether_ros.core.run.build import build_run
-from tether_ros.core.run.control import CONTROLLER_MODES, ControlInputs, Controller
+from tether_ros.core.run.control import CONTROLLER_MODES, Controller
+from tether_ros.core.run.feedback import ControlInputs
 from tether_ros.core.run.plant import check_actuator_limits
 from tether_ros.core.scenario.schema import Scenario, load_scenario
 from tether_ros.nodes.controller_tuning import (

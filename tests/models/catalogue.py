@@ -29,7 +29,7 @@ from tether_ros.core.physics.model import Configuration, MotorReaction, Outrigge
 from tether_ros.core.rigid.initial import state_from_com_orbit
 from tether_ros.core.rigid.start import starting_motion
 from tether_ros.core.rigid.state import MotionState
-from tether_ros.core.run.control import ControlInputs
+from tether_ros.core.run.feedback import ControlInputs
 from tether_ros.core.run.plant import Capability, Plant
 from tether_ros.core.run.settings import IntegratorSettings
 from tether_ros.core.spec import ModelSpec

@@ -9,7 +9,8 @@ from typing import Any
 import pytest
 
 from tether_ros.core.run.build import build_run
-from tether_ros.core.run.control import Controller, ControllerConfig, SpinRateGains
+from tether_ros.core.run.control import Controller, ControllerConfig
+from tether_ros.core.run.feedback import SpinRateGains
 from tether_ros.core.scenario.schema import Scenario, load_scenario
 from tether_ros.nodes.controller_tuning import SETTERS, TuningRefusedError, apply, runtime_values, tuned
 

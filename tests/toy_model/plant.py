@@ -28,7 +28,7 @@ from tether_ros.core.records.controls import Controls
 from tether_ros.core.records.loads import RootLoad
 from tether_ros.core.records.outputs import TetherOutputs
 from tether_ros.core.records.reports import EventReport
-from tether_ros.core.run.control import ControlInputs
+from tether_ros.core.run.feedback import ControlInputs
 from tether_ros.core.run.plant import Capability, EndStop, Outcome, RightHandSide, Vectors
 
 ARM_M = 1000.0

@@ -10,7 +10,7 @@ from pydantic import Field
 
 from tether_ros.core.physics.model import Configuration
 from tether_ros.core.records.start import StartingMotion
-from tether_ros.core.run.control import ControlInputs
+from tether_ros.core.run.feedback import ControlInputs
 from tether_ros.core.run.plant import Plant
 from tether_ros.core.scenario.sections import Tether
 from tether_ros.core.spec import ModelSpec

@@ -11,7 +11,7 @@ if TYPE_CHECKING:
     from tether_ros.core.physics.model import Configuration
     from tether_ros.core.records.start import StartingMotion
     from tether_ros.core.run.bursts import ShapeBurst
-    from tether_ros.core.run.control import ControlInputs
+    from tether_ros.core.run.feedback import ControlInputs
     from tether_ros.core.run.plant import Plant
     from tether_ros.core.scenario.sections import Tether
 

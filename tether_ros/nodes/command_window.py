@@ -7,14 +7,14 @@ beyond that) and drops, saying why, a command for a step the run has passed or o
 
 A command beyond the actuator limits (a torque above ``tau_max`` or the power limit, a force above
 ``F_max``) is clamped to them, as an actuator saturates, with the same rule as controller_node's commands
-(:func:`tether_ros.core.run.control.limit_torque`, :func:`~tether_ros.core.run.control.limit_force`).
+(:func:`tether_ros.core.run.feedback.limit_torque`, :func:`~tether_ros.core.run.feedback.limit_force`).
 """
 
 from __future__ import annotations
 
 from tether_ros.core.physics.model import ActuatorLimits
 from tether_ros.core.records.controls import Controls
-from tether_ros.core.run.control import limit_force, limit_torque
+from tether_ros.core.run.feedback import limit_force, limit_torque
 
 COMMAND_WINDOW_STEPS = 100
 """Steps ahead of the run for which commands are held (in lockstep the next step's is the only one needed)."""

@@ -48,7 +48,8 @@ from tether_ros.core.enumerations import EVENT_KINDS
 from tether_ros.core.errors import ModelParameterError, StateValueError
 from tether_ros.core.physics.model import Configuration, EndBody
 from tether_ros.core.run.build import build_run
-from tether_ros.core.run.control import Command, ControlInputs, Controller
+from tether_ros.core.run.control import Command, Controller
+from tether_ros.core.run.feedback import ControlInputs
 from tether_ros.nodes import health
 from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter

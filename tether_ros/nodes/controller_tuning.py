@@ -5,7 +5,7 @@ the modes, and each law's gains, derived from the table of laws (:data:`tether_r
 change is validated as a whole (a request that sets several parameters is taken or refused together) by the
 scenario's own schema: the scenario with the changed controller section must pass every rule a scenario file
 must (bounds, rates within the run's turns, gains within the stability of the loop sampled once a control
-step, :func:`tether_ros.core.run.control.unstable_gains`), so a runtime value can never be one a file could not
+step, :func:`tether_ros.core.run.feedback.unstable_gains`), so a runtime value can never be one a file could not
 hold. A refused change leaves the controller and the parameter as they were, with the reason for the caller.
 NaN for a target means "no target" (ROS parameters have no null).
 """
@@ -19,7 +19,8 @@ from typing import Any, cast
 
 from pydantic import ValidationError
 
-from tether_ros.core.run.control import LAWS, ControlError, Controller, ControllerConfig, ControllerMode, Gain
+from tether_ros.core.run.control import LAWS, Controller, ControllerConfig, ControllerMode, Gain
+from tether_ros.core.run.feedback import ControlError
 from tether_ros.core.scenario.schema import Scenario, describe_validation_error
 from tether_ros.nodes.errors import NodeError
 

@@ -40,7 +40,7 @@ from tether_ros.core.records.loads import RootLoad
 from tether_ros.core.records.outputs import TetherOutputs
 from tether_ros.core.records.reports import EventSide, report_event
 from tether_ros.core.records.start import StartingMotion
-from tether_ros.core.run.control import ControlInputs
+from tether_ros.core.run.feedback import ControlInputs
 from tether_ros.core.run.plant import Capability, EndStop, Outcome, RightHandSide, Vectors
 
 YOUNGS_MODULUS_PA = 2.0e9

@@ -25,7 +25,7 @@ from tether_ros.core.records.arrays import FloatArray, vector3
 from tether_ros.core.records.controls import Controls
 from tether_ros.core.records.loads import RootLoad
 from tether_ros.core.records.outputs import TetherOutputs, shared_fields
-from tether_ros.core.run.control import ControlInputs
+from tether_ros.core.run.feedback import ControlInputs
 
 
 class PointSums(NamedTuple):

@@ -30,7 +30,7 @@ from tether_ros.core.spec import ModelSpec
 if TYPE_CHECKING:
     from tether_ros.core.physics.model import Configuration
     from tether_ros.core.records.start import StartingMotion
-    from tether_ros.core.run.control import ControlInputs
+    from tether_ros.core.run.feedback import ControlInputs
     from tether_ros.core.run.plant import Plant
 
 SHAPE_TOPIC = "shape"

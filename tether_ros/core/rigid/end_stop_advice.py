@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from tether_ros.core.physics.model import Configuration
 from tether_ros.core.records.controls import Controls
-from tether_ros.core.run.control import ControlInputs
+from tether_ros.core.run.feedback import ControlInputs
 
 MODE_SEPARATOR = "+"
 """Between the modes of a command's ``mode`` (``constant+axial_reset``)."""

@@ -39,7 +39,7 @@ from tether_ros.core.rigid.kinematics import (
 from tether_ros.core.rigid.loads import root_load
 from tether_ros.core.rigid.outputs import derived_outputs
 from tether_ros.core.rigid.state import COORDINATES, RATES, MotionState, StateLayout
-from tether_ros.core.run.control import ControlInputs
+from tether_ros.core.run.feedback import ControlInputs
 from tether_ros.core.run.plant import Capability, EndStop, Outcome, RightHandSide, Vectors, check_actuator_limits
 
 STATE_FIELDS = COORDINATES + RATES

@@ -22,7 +22,8 @@ from tether_ros.core.records.controls import Controls
 from tether_ros.core.records.outputs import TetherOutputs
 from tether_ros.core.records.reports import EventReport
 from tether_ros.core.records.start import StartingMotion
-from tether_ros.core.run.control import ControlInputs, ControllerConfig
+from tether_ros.core.run.control import ControllerConfig
+from tether_ros.core.run.feedback import ControlInputs
 from tether_ros.core.run.integrator import Stepper, StepStatus
 from tether_ros.core.run.plant import Plant
 from tether_ros.core.run.schedule import EventGroup, joined

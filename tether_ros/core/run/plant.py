@@ -61,7 +61,7 @@ if TYPE_CHECKING:
     from tether_ros.core.records.loads import RootLoad
     from tether_ros.core.records.outputs import TetherOutputs
     from tether_ros.core.records.reports import EventReport
-    from tether_ros.core.run.control import ControlInputs
+    from tether_ros.core.run.feedback import ControlInputs
 
 
 LIMIT_SLACK = 1e-12

@@ -22,7 +22,7 @@ MIN_CONTROL_STEP_S = 1e-6
 when rounded to them (1e-12 rounded to 0 ns, and the run never advanced)."""
 MAX_GAIN_RADPS = 2.0 / MIN_CONTROL_STEP_S
 """rad/s, any loop's bandwidth or natural frequency: no loop sampled once a control step is stable above 2 per
-step (:func:`tether_ros.core.run.control.unstable_gains`: the spin loop's limit is 0.83 per step, the axial
+step (:func:`tether_ros.core.run.feedback.unstable_gains`: the spin loop's limit is 0.83 per step, the axial
 reset's at most 2, at damping_ratio 0.5), and no step is shorter than the shortest."""
 MAX_CONTROL_STEPS = 1_000_000
 """Control steps in a run: each writes about a kilobyte of messages, so a run stays under about a GB of bag
@@ -126,7 +126,7 @@ Rate = Finite
 """rad/s; bounded by :data:`MAX_TURNS` over the duration (Scenario._check_rates)."""
 Gain = Annotated[float, Field(gt=0.0, le=MAX_GAIN_RADPS, allow_inf_nan=False)]
 """rad/s, a loop's bandwidth; bounded over the control step by the sampled loop's stability
-(:func:`tether_ros.core.run.control.unstable_gains`, Scenario._check_rates)."""
+(:func:`tether_ros.core.run.feedback.unstable_gains`, Scenario._check_rates)."""
 Instant = Annotated[float, Field(ge=0.0, le=STAMP_MAX_S, allow_inf_nan=False)]
 """s of simulation time, from 0 to what a stamp carries."""
 Vector2 = Annotated[list[Speed], Field(min_length=2, max_length=2, description="x, y in frame 'eci'")]

@@ -43,6 +43,7 @@ from tether_ros.core.physics.velocities import (
     RelativeVelocity,
 )
 from tether_ros.core.run import control as core_control
+from tether_ros.core.run import feedback as core_feedback
 from tether_ros.core.run.control import ControllerMode
 from tether_ros.core.run.settings import IntegratorSettings, RunSettings
 from tether_ros.core.scenario.bounds import (
@@ -346,9 +347,9 @@ class InitialState(Section):
 
 
 class SpinRateGains(Section):
-    target_spin_rate: Rate | None = core_control.SpinRateGains.target_spin_rate
-    target_tip_speed: PositiveSpeed | None = core_control.SpinRateGains.target_tip_speed
-    bandwidth: Gain = core_control.SpinRateGains.bandwidth
+    target_spin_rate: Rate | None = core_feedback.SpinRateGains.target_spin_rate
+    target_tip_speed: PositiveSpeed | None = core_feedback.SpinRateGains.target_tip_speed
+    bandwidth: Gain = core_feedback.SpinRateGains.bandwidth
     """Closed-loop bandwidth of the spin loop, rad/s."""
 
     @model_validator(mode="after")
@@ -359,10 +360,10 @@ class SpinRateGains(Section):
 
 
 class AxialResetGains(Section):
-    natural_frequency: Gain = core_control.AxialResetGains.natural_frequency
+    natural_frequency: Gain = core_feedback.AxialResetGains.natural_frequency
     """Closed-loop natural frequency of the facility's position about the centre of mass, rad/s."""
     damping_ratio: Annotated[float, Field(gt=0.0, le=MAX_DAMPING_RATIO, allow_inf_nan=False)] = (
-        core_control.AxialResetGains.damping_ratio
+        core_feedback.AxialResetGains.damping_ratio
     )
     tolerance: Annotated[float, Field(gt=0.0, le=MAX_LENGTH_M, allow_inf_nan=False)] = 1.0
     """COM offset, m, below which the facility counts as reset (for the reset time)."""
