@@ -200,7 +200,7 @@ def add_axial_power_field(copy: Path, *, capability: bool = True) -> None:
     edit(
         copy,
         "tether_ros/core/rigid/outputs.py",
-        '        facility_orbit=elements_from_state(mu, facility_r, facility_v, "facility"),\n',
+        "        end2_stretched_length=state.z - config.end_coordinate(2),\n",
         "        axial_power=controls.axial_force * state.z_dot,\n",
     )
     if capability:
