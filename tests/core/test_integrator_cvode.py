@@ -244,7 +244,7 @@ NEVER = ConditionTrigger(condition=lambda _state: -1.0, direction=1, after=-1.0)
 def test_a_carried_cvode_leg_watching_nothing_goes_to_each_boundary_in_one_call_bit_for_bit(
     method: IntegratorMethod,
 ) -> None:
-    config = configuration()
+    config = small_config()
     lumped = plant(config)
     start = lumped_start(lumped, circular_state(config, psi_dot=0.01))
     settings = IntegratorSettings(method=method, rtol=1e-9, atol=1e-7)
