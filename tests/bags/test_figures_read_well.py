@@ -21,6 +21,7 @@ from matplotlib.lines import Line2D
 from matplotlib.text import Annotation
 
 from tether_ros.analysis.plots import (
+    CUT_FIGURE,
     FIGURES,
     SHAPE_FIGURES,
     AllZeroError,
@@ -34,7 +35,7 @@ from tether_ros.bags.reader import BagReader
 from tether_ros.bags.tables import read_topic
 from tether_ros.core.physics.orbits import MOON_ORBIT_RADIUS_M
 
-TIME_FIGURES = [name for name in FIGURES if name != "orbit_plane" and name not in SHAPE_FIGURES]
+TIME_FIGURES = [name for name in FIGURES if name not in {"orbit_plane", CUT_FIGURE} and name not in SHAPE_FIGURES]
 P2_APOGEE_KM = 384_350.2  # `tether bag summary` of the demo
 ROUNDING_NOTE = "0 to rounding"
 PSI_LABEL = "psi wrapped (rad)"

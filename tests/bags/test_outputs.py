@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 from tether_ros.analysis.export import CSV, PARQUET, ExportFormatError, export_bag
-from tether_ros.analysis.plots import FIGURES, SHAPE_FIGURES, plot_bag
+from tether_ros.analysis.plots import CUT_FIGURE, FIGURES, SHAPE_FIGURES, plot_bag
 from tether_ros.bags.compare import InvalidToleranceError, NonNumericFieldError, Tolerance, compare_bags
 from tether_ros.bags.metadata import read_metadata
 
@@ -51,8 +51,8 @@ def test_plot_writes_every_standard_figure(tmp_path: Path, any_bag: Path, synthe
     result = plot_bag(any_bag, tmp_path)
     if any_bag == synthetic_bag:  # it has every topic; a reference run may lack some
         assert result.skipped == {}
-    rigid = sorted(name for name in FIGURES if name not in SHAPE_FIGURES)
-    assert sorted([p.stem for p in result.written] + list(result.skipped)) == rigid, "a rigid run has no shape"
+    rigid = sorted(name for name in FIGURES if name not in SHAPE_FIGURES and name != CUT_FIGURE)
+    assert sorted([p.stem for p in result.written] + list(result.skipped)) == rigid, "a rigid run has no shape, no cut"
     for path in result.written:
         assert path.read_bytes()[:8] == PNG_SIGNATURE
 

@@ -31,6 +31,7 @@ from tether_ros.bags.tables import TopicTable
 from tether_ros.bags.types import unit_of_field
 from tether_ros.core.physics.orbits import EARTH_RADIUS_M, MOON_ORBIT_RADIUS_M, sample_conic
 
+from .cut_plots import cut_figure, has_cut
 from .figures import (
     EVENT_CLUSTER_FRACTION,
     EVENT_COLOUR,
@@ -366,18 +367,22 @@ FIGURES: dict[str, Callable[[RunData], Figure]] = {
     "energy_work": energy_and_work,
     "root_loads": root_loads,
     "commands": commands,
+    "cut": cut_figure,
     "shape": shape_at_instants,
     "shape_events": shape_around_events,
     "tension_map": tension_map,
 }
 SHAPE_FIGURES = frozenset({"shape", "shape_events", "tension_map"})
 """Figures of /tether/shape: in the default set only for a bag that has it (shape_events: and events)."""
+CUT_FIGURE = "cut"
+"""The pieces of a cut tether: in the default set only for a bag with a sever event."""
 
 
 def default_figures(data: RunData) -> list[str]:
-    """Every figure, without those of the shape for a bag that has none (a rigid run): they are not skipped one
-    by one, they do not apply; with instants asked for, the shape figure is tried, to say why it cannot be drawn."""
-    shown = [name for name in FIGURES if name not in SHAPE_FIGURES]
+    """Every figure, without those of the shape for a bag that has none (a rigid run) and the cut's for a bag
+    without a cut: they are not skipped one by one, they do not apply; with instants asked for, the shape
+    figure is tried, to say why it cannot be drawn."""
+    shown = [name for name in FIGURES if name not in SHAPE_FIGURES and (name != CUT_FIGURE or has_cut(data))]
     if data.has_shape:
         shown += ["shape", *(["shape_events"] if data.events else []), "tension_map"]
     elif data.shape_at_s:
