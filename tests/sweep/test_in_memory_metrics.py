@@ -52,6 +52,7 @@ CASES = {
     "demo": ("com_after[throw].apogee_radius", "released[throw.end2].apogee_radius"),
     "s6_loss_circular_50": ("reset_time", "com_after[loss_end2].perigee_radius"),
     "lumped_capture_and_throw": ("released[throw.end1].c3", "com_after[catch].c3"),
+    "v6_tss1r_cut": ("line_cut", "first_cut_time", "released[break.end1].c3"),
 }
 """Scenario to columns its rows must have (so that the comparison is not of empty rows)."""
 

@@ -37,6 +37,7 @@ RIGID_RELEASED = "rigid_released"
 """The rigid twin's released bodies' columns: ``rigid_released[throw.end2].apogee_radius``."""
 LOSS_KIND = 1
 """PayloadEventRequest.KIND_LOSS, as reports carry it."""
+LINE_CUT_METRIC = "line_cut"
 
 
 class RigidTwinError(SweepError):
@@ -183,6 +184,22 @@ def final_spin_rate(run: FinishedRun) -> Row:
     return {"final_spin_rate": float(run.states["spin_rate"][-1])}
 
 
+def line_cut(run: FinishedRun) -> Row:
+    """Whether the run's line was cut (any applied ``sever``), whether it broke (a ``sever`` the scenario did
+    not schedule: the model's own, a break at strength), and the first cut's time (s; missing when none)."""
+    from tether_ros.core.physics.event_specs import EventKind, Sever
+
+    events = run.topic(topic_names.EVENTS)
+    cuts = [(float(t), str(i)) for t, i, kind in zip(events["time"], events["id"], events["kind"], strict=True)
+            if int(kind) == EventKind.SEVER]  # fmt: skip
+    severs = [event for event in run.scenario.events if isinstance(event.core(), Sever)]
+    scheduled = {name for event in severs for name in (event.id, event.group) if name}
+    row: Row = {"line_cut": bool(cuts), "line_broke": any(event_id not in scheduled for _, event_id in cuts)}
+    if cuts:
+        row["first_cut_time"] = min(time for time, _ in cuts)
+    return row
+
+
 def ended_early(run: FinishedRun) -> Row:
     """Whether the run stopped before its duration (an end stop, a refused event), and why."""
     from tether_ros.core.run.loop import RunStatus
@@ -199,6 +216,7 @@ METRICS: dict[str, Callable[[FinishedRun], Row]] = {
     "max_root_load": max_root_load,
     "energy_balance": energy_balance,
     "final_spin_rate": final_spin_rate,
+    LINE_CUT_METRIC: line_cut,
     "ended_early": ended_early,
 }
 """Metric name (as a sweep file lists it) to its extractor; docs/sweeps.md lists their columns."""
@@ -212,6 +230,7 @@ METRIC_COLUMNS: dict[str, tuple[str, ...]] = {
     "max_root_load": ("max_root_load", "max_root_stress"),
     "energy_balance": ("energy_balance",),
     "final_spin_rate": ("final_spin_rate",),
+    LINE_CUT_METRIC: ("line_cut", "line_broke", "first_cut_time"),
     "ended_early": ("ended_early", "stop_reason"),
 }
 """Metric name to the columns it writes, as regular expressions matched whole (a parameter must not be named
@@ -226,6 +245,7 @@ METRIC_TOPICS: dict[str, tuple[str, ...]] = {
     "max_root_load": (topic_names.STATE,),
     "energy_balance": (topic_names.STATE,),
     "final_spin_rate": (topic_names.STATE,),
+    LINE_CUT_METRIC: (topic_names.EVENTS,),
     "ended_early": (),
 }
 """Metric name to the topics it reads: a case keeps only these in memory."""
@@ -245,6 +265,7 @@ COLUMN_UNITS: tuple[tuple[str, str], ...] = (
     (r"max_root_load", "N"),
     (r"max_root_stress", "Pa"),
     (r"final_spin_rate", "rad/s"),
+    (r"first_cut_time", "s"),
 )
 """A metric column's unit, by regular expression matched whole (columns not listed have none: eccentricity,
 energy_balance, flags and reasons)."""
