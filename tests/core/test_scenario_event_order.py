@@ -134,6 +134,14 @@ def test_a_second_sever_of_an_end_cut_at_its_root_is_refused_at_load_naming_it()
     ) in message
 
 
+def test_a_second_sever_after_a_cut_within_rounding_of_the_root_is_refused_at_load_as_the_run_would() -> None:
+    """At u = 1e-20 the cut falls on the facility's coordinate to the last bit: nothing of the sub-span is left,
+    as the run finds (before, the load took it, reckoning 2e-16 m left, and the run refused it with exit 1)."""
+    events = [_sever("first", 1, 0.0, 1e-20), _sever("second", 1, 10.0, 0.5)]
+    message = _refusal({**_document("v6_tss1r_cut", events), "duration": 40.0})
+    assert "case.yaml: events[second]: at t = 10.0 s: nothing lies beyond the cut of end 1's sub-span" in message
+
+
 def test_a_second_sever_of_an_end_cut_beyond_its_root_is_taken() -> None:
     """A cut at u = 0.5 leaves half the sub-span at the facility: cutting that again cuts off a bare piece of line."""
     events = [_sever("first", 1, 0.0, 0.5), _sever("second", 1, 100.0, 0.5)]

@@ -130,19 +130,23 @@ class Sever:
         """No body: the end body leaves with the cut-off tether."""
         return replace(body, payload_mass=0.0, equipment_mass=0.0)
 
-    def span_after(self, span: float, body: EndBody) -> float:
-        """m, what the cut leaves of the end's sub-span of material length ``span`` (facility to tip): ``at span``.
+    def cut_coordinate(self, z: float, tip: float, body: EndBody) -> float:
+        """m, the material coordinate of the cut on the sub-span from the facility at ``z`` to its tip at ``tip``
+        (material coordinates, m): ``z + at (tip - z)``, the sub-span's new tip.
 
-        Refuses a cut with nothing beyond it: a sub-span already cut at its root, without its end body.
+        Refuses a cut with nothing beyond it: a sub-span already cut at its root (no tether left between the
+        facility and the tip, to rounding), without its end body.
         """
-        if not (span * (1.0 - self.at) > 0.0 or body.mass > 0.0):
+        cut = z + self.at * (tip - z)
+        if not (abs(tip - cut) > 0.0 or body.mass > 0.0):
             raise EventRefusedError("at", f"nothing lies beyond the cut of end {self.end}'s sub-span")
-        return self.at * span
+        return cut
 
 
-def check_tether_left(spans: Sequence[float]) -> None:
-    """Refuse cuts that leave no tether at the facility: ``spans`` are both sub-spans' lengths after them, in m."""
-    if not sum(spans) > 0.0:
+def check_tether_left(tip1: float, tip2: float) -> None:
+    """Refuse cuts that leave no tether: ``tip1`` and ``tip2`` are the material coordinates (m) of the ends
+    of the sub-spans towards end 1 and end 2 after them (the tether is ``[tip2, tip1]``)."""
+    if not tip1 - tip2 > 0.0:
         raise EventRefusedError("at", "the cuts leave no tether (both sub-spans cut at the facility)")
 
 

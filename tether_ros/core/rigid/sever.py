@@ -12,7 +12,6 @@ import math
 from collections.abc import Sequence
 from dataclasses import replace
 
-from tether_ros.core.errors import EventRefusedError, ModelParameterError
 from tether_ros.core.physics.event_specs import (
     EventKind,
     Sever,
@@ -39,11 +38,11 @@ def cut_off_body(config: Configuration, state: MotionState, sever: Sever, body_i
     body's spin inertia and the cut-off line's cross-section inertia.
     """
     tip = config.end_coordinate(sever.end)
-    cut = state.z + sever.at * (tip - state.z)
-    lower, upper = sorted((cut, tip))
     tether, body = config.model.tether, config.end_body(sever.end)
+    cut = sever.cut_coordinate(state.z, tip, body)
+    lower, upper = sorted((cut, tip))
     line = line_moments(tether, lower, upper)
-    mass = line.mass + body.mass  # > 0: apply_severs checked the cut (Sever.span_after)
+    mass = line.mass + body.mass  # > 0: there is tether beyond the cut or an end body (Sever.cut_coordinate)
     centre = (line.first_moment + body.mass * tip) / mass
     inertia = line_integral(tether, lower, upper, lambda u: (u - centre) ** 2) + body.mass * (tip - centre) ** 2
     position, velocity = _along_centre(state, centre)
@@ -88,20 +87,15 @@ def apply_severs(
     """
     check_distinct_ends([sever.end for sever in severs])
     check_held_facility(config.model.axial_drive)
-    spans = [config.end_coordinate(1) - state.z, state.z - config.end_coordinate(2)]
+    tips = {end: config.end_coordinate(end) for end in (1, 2)}
     for sever in severs:
-        spans[sever.end - 1] = sever.span_after(spans[sever.end - 1], config.end_body(sever.end))
-    check_tether_left(spans)
+        tips[sever.end] = sever.cut_coordinate(state.z, tips[sever.end], config.end_body(sever.end))
+    check_tether_left(tips[1], tips[2])
     remaining = config
     departing: list[ReleasedBody] = []
     for sever in severs:
-        body = cut_off_body(config, state, sever, f"{event_id or 'body'}.end{sever.end}")
-        tip = config.end_coordinate(sever.end)
-        try:
-            remaining = severed(remaining, sever, state.z + sever.at * (tip - state.z))
-        except ModelParameterError as error:
-            raise EventRefusedError("at", f"the cuts leave no tether ({error})") from None
-        departing.append(body)
+        departing.append(cut_off_body(config, state, sever, f"{event_id or 'body'}.end{sever.end}"))
+        remaining = severed(remaining, sever, tips[sever.end])  # within the tether, some left: checked above
     report = event_report(
         event_id,
         EventKind.SEVER,

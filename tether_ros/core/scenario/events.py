@@ -5,8 +5,8 @@ an end with no payload, a capture onto a held payload without ``add_mass``, a gr
 end, a cut with nothing beyond it or leaving no tether, a cut of a tether the facility slides along): the run
 then ends ``event_refused`` (exit 1) after everything before it has run. Where the schedule fixes the order,
 the same rules (:mod:`tether_ros.core.physics.event_specs`) are applied here to the masses and the
-sub-spans' lengths alone (the facility stays where it starts on the tether: a cut needs no axial drive),
-so such a scenario is refused at load (exit 2) naming the event:
+sub-spans' tips alone, with the rigid cut's arithmetic (the facility stays where it starts on the tether: a
+cut needs no axial drive), so such a scenario is refused at load (exit 2) naming the event:
 
 - every sever that can come (its ``time`` within the run): not with the axial drive;
 - within every group, whatever its trigger: its events act on distinct ends; cuts of both roots leave no
@@ -22,36 +22,41 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TypeVar
+from typing import Any
 
 from tether_ros.core.errors import EventRefusedError
-from tether_ros.core.physics.event_specs import Sever, check_distinct_ends, check_held_facility, check_tether_left
+from tether_ros.core.physics.event_specs import (
+    PayloadEvent,
+    Sever,
+    check_distinct_ends,
+    check_held_facility,
+    check_tether_left,
+)
 from tether_ros.core.physics.model import EndBody
 from tether_ros.core.run.triggers import ARMING_DELAY_S, on_the_step_grid
 from tether_ros.core.scenario.keys import event_key
 from tether_ros.core.scenario.sections import Event, KeyedValueError
 
-_T = TypeVar("_T")
-_NO_BODY = EndBody(equipment_mass=0.0, payload_mass=0.0, radius=0.0)
-
 
 def check_event_order(
     bodies: tuple[EndBody, EndBody],
-    spans: tuple[float, float],
+    tips: tuple[float, float],
+    z: float,
     events: Sequence[Event],
     duration: float,
     axial_drive: bool,
 ) -> None:
     """Refuse (:class:`KeyedValueError` naming the event) what the schedule makes impossible, as above.
 
-    ``bodies`` are the end bodies at the start (end 1, end 2), ``spans`` the sub-spans' material lengths from
-    the facility to each tip, in m; ``duration`` the run's, in s; ``axial_drive`` the scenario's.
+    ``bodies`` are the end bodies at the start (end 1, end 2), ``tips`` the material coordinates of the ends of
+    their sub-spans (``half_length``, ``-half_length``) and ``z`` the facility's, in m (it stays there: a cut
+    needs no axial drive); ``duration`` the run's, in s; ``axial_drive`` the scenario's.
     """
     groups: dict[str, list[Event]] = {}
     for event in events:
         groups.setdefault(event.group or event.id, []).append(event)
         if isinstance(event.core(), Sever) and event.time <= duration:
-            _refused_as(event, check_held_facility, axial_drive)
+            _refused_as(event, "", check_held_facility, axial_drive)
     for name, members in groups.items():
         _check_group(name, members)
     earliest_root = min(
@@ -63,43 +68,52 @@ def check_event_order(
         for order, members in enumerate(groups.values())
         if members[0].trigger == "time"
     ]
-    replay = _Replay({1: bodies[0], 2: bodies[1]}, {1: spans[0], 2: spans[1]})
+    replay = _Replay({1: bodies[0], 2: bodies[1]}, {1: tips[0], 2: tips[1]}, z)
     for time, _, members in sorted(timed, key=lambda item: (item[0], item[1])):
         if not (time < earliest_root and time <= duration):
             break
-        for event in members:
-            replay.apply(event)
-        _refused_as(members[-1], check_tether_left, tuple(replay.spans.values()), f"at t = {members[-1].time} s: ")
+        replay.apply(members)
 
 
 @dataclass
 class _Replay:
-    """The end bodies and sub-spans as the timed events leave them, and the cut that took each end's body."""
+    """The end bodies and sub-spans' tips as the timed events leave them, and the cut that took each end's body.
+
+    The same arithmetic as the rigid cut's (:func:`~tether_ros.core.rigid.sever.apply_severs`), so a cut it
+    takes the run takes too, to the last bit.
+    """
 
     held: dict[int, EndBody]
-    spans: dict[int, float]
+    tips: dict[int, float]
+    z: float
     cut_by: dict[int, str] = field(default_factory=dict)
 
-    def apply(self, event: Event) -> None:
-        core = event.core()
-        end = core.end
-        try:
+    def apply(self, group: Sequence[Event]) -> None:
+        """One group's events (all at one instant), each on the bodies and tips left by those before."""
+        for event in group:
+            core = event.core()
+            end = core.end
+            try:
+                if isinstance(core, Sever):
+                    self.tips[end] = core.cut_coordinate(self.z, self.tips[end], self.held[end])
+                self.held[end] = core.body_after(self.held[end])
+            except EventRefusedError as error:
+                raise KeyedValueError(event_key(event.id), f"at t = {event.time} s: {self._why(error, core)}") from None
             if isinstance(core, Sever):
-                self.spans[end] = core.span_after(self.spans[end], self.held[end])
-            self.held[end] = core.body_after(self.held[end])
-        except EventRefusedError as error:
-            reason = f"at t = {event.time} s: {error.reason}"
-            if end in self.cut_by:
-                what = "sub-span and body" if isinstance(core, Sever) else "body"
-                reason += f" (its {what} left with {self.cut_by[end]!r})"
-            raise KeyedValueError(event_key(event.id), reason) from None
-        if isinstance(core, Sever):
-            self.cut_by[end] = event.id
+                self.cut_by[end] = event.id
+        _refused_as(group[-1], f"at t = {group[-1].time} s: ", check_tether_left, *self.tips.values())
+
+    def _why(self, error: EventRefusedError, core: PayloadEvent) -> str:
+        if core.end not in self.cut_by:
+            return error.reason
+        what = "sub-span and body" if isinstance(core, Sever) else "body"
+        return f"{error.reason} (its {what} left with {self.cut_by[core.end]!r})"
 
 
-def _refused_as(event: Event, rule: Callable[[_T], None], argument: _T, prefix: str = "") -> None:
+def _refused_as(event: Event, prefix: str, rule: Callable[..., None], *arguments: Any) -> None:
+    """``rule(*arguments)``; its refusal as a :class:`KeyedValueError` naming ``event``, after ``prefix``."""
     try:
-        rule(argument)
+        rule(*arguments)
     except EventRefusedError as error:
         raise KeyedValueError(event_key(event.id), f"{prefix}{error.reason}") from None
 
@@ -111,9 +125,7 @@ def _check_group(name: str, members: Sequence[Event]) -> None:
         ends = [event.end for event in members]
         again = next(event for index, event in enumerate(members) if event.end in ends[:index])
         raise KeyedValueError(event_key(again.id), f"group {name!r}: {error.reason}") from None
-    cuts = [core for core in (event.core() for event in members) if isinstance(core, Sever)]
-    if len(cuts) == 2:
-        # Whatever the sub-spans were before (any lengths >= 0), the cuts leave at_1 l_1 + at_2 l_2 of them:
-        # none for certain when both cut at the root; the rule on spans of 1 m each tests exactly that.
-        _refused_as(members[-1], check_tether_left, tuple(cut.span_after(1.0, _NO_BODY) for cut in cuts),
-                    f"group {name!r}: ")  # fmt: skip
+    cuts = {core.end: core for core in (event.core() for event in members) if isinstance(core, Sever)}
+    if len(cuts) == 2 and all(cut.at == 0.0 for cut in cuts.values()):
+        # Whatever the sub-spans were before, cuts of both roots leave the tether [z, z]: none of it.
+        _refused_as(members[-1], f"group {name!r}: ", check_tether_left, 0.0, 0.0)

@@ -161,9 +161,9 @@ class Scenario(Section):
                     )
         coordinates = self.initial_state.coordinates
         z = coordinates.z if coordinates is not None else 0.0  # the com_orbit form starts at the middle
-        spans = (self.tether.half_length - z, self.tether.half_length + z)
+        tips = (self.tether.half_length, -self.tether.half_length)
         bodies = (self.ends.end1.core(), self.ends.end2.core())
-        check_event_order(bodies, spans, self.events, self.duration, self.axial_drive)
+        check_event_order(bodies, tips, z, self.events, self.duration, self.axial_drive)
         return self
 
     def _check_rates(self) -> None:
