@@ -6,11 +6,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from matplotlib.figure import Figure
 
 from tether_ros.analysis.figures import RunData, SkippedFigureError
 from tether_ros.analysis.plots import FIGURES, default_figures, plot_bag
 from tether_ros.bags.reader import BagReader
+from tether_ros.bags.tables import read_topic
 from tether_ros.core.scenario.schema import load_scenario
 from tether_ros.runner.headless import run_headless
 
@@ -80,3 +82,30 @@ def test_a_bag_without_a_cut_has_no_cut_figure_and_asked_for_it_says_why(tmp_pat
     result = plot_bag(bag, tmp_path, names=["cut"])
     assert result.written == ()
     assert "no cut of the tether" in result.skipped["cut"]
+
+
+def test_the_pieces_seen_from_the_facility_span_an_orbit_of_the_rest_and_their_heights_the_run(tmp_path: Path) -> None:
+    """S4's tether cut at a perigee, the run going on past an orbit of the rest: the left panel stops at one
+    period after the cut (the pieces' drift over many orbits would hide the break), the heights go on."""
+    document = yaml.safe_load((REPO_ROOT / "scenarios" / "s4_spinup_elliptic.yaml").read_text(encoding="utf-8"))
+    document.update(
+        name="s4_snip",
+        duration=20_000.0,
+        events=[{"id": "snip", "kind": "sever", "end": 1, "trigger": "perigee", "time": 100.0, "at": 0.4}],
+    )
+    path = tmp_path / "s4_snip.yaml"
+    path.write_text(yaml.safe_dump(document, sort_keys=False), encoding="utf-8")
+    run_headless(load_scenario(path), tmp_path / "bag")
+    reader = BagReader(tmp_path / "bag")
+    events = read_topic(reader, "/tether/events")
+    cut_s, period_s = float(events.column("time")[0]), float(events.column("com_orbit_after.period")[0])
+    assert cut_s + period_s < 20_000.0  # the run goes on past the window
+    figure = FIGURES["cut"](RunData(reader))
+    local, heights = _labels(figure)
+    (rod,) = [label for label in local if label.startswith("snip (") and " at t = " in label]
+    rod_s = float(rod.rsplit("at t = ", 1)[1].removesuffix(" s").replace(",", ""))
+    assert cut_s < rod_s <= cut_s + period_s
+    assert cut_s + period_s - rod_s <= 100.0  # the last sample within it (every 100 s)
+    height = next(line for line in figure.axes[1].get_lines() if line.get_label() == "snip (2,828 kg)")
+    end = float(RunData(reader).time_in_unit(20_000.0))  # the run's end, in the panel's unit
+    assert float(np.max(np.asarray(height.get_xdata(), dtype=float))) == pytest.approx(end, rel=1e-12)

@@ -2,13 +2,16 @@
 
 A cut's pieces part by tens of km in an orbit of thousands: on the orbit plane (``orbit_plane``, which draws
 their whole conics) they lie on one another. Here, left, they are seen from the facility, in its local frame
-(along its track, and up the local vertical): the tether at the last state before the first cut, the rest at
-the end, each piece's centre's path from its cut on and the piece itself (a rod of its length along its
-attitude) at its last sample; right, each piece's height above the surface against time, beside the
+(along its track, and up the local vertical), for an orbit of the rest after the first cut (or the run, if
+shorter): the tether at the last state before the first cut, the rest at the end of that orbit, each piece's
+centre's path from its cut on and the piece itself (a rod of its length along its attitude) at its last
+sample within it; right, for the whole run, each piece's height above the surface against time, beside the
 facility's, with the cuts. A bag with no cut (no ``sever`` event) has no such figure.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -89,12 +92,16 @@ def cut_figure(data: RunData) -> Figure:
     scenario = recorded_scenario(data.reader)
     figure = new_figure(CUT_FIGURE_SIZE_IN)
     local, heights = figure.subplots(1, 2)
-    first_cut = min(float(row["time"]) for row in rows)
+    first = min(rows, key=lambda row: float(row["time"]))
+    first_cut = float(first["time"])
+    period = float(first["com_orbit_after.period"])
+    until_s = first_cut + period if math.isfinite(period) and period > 0.0 else math.inf  # unbound: the run
     before = int(np.flatnonzero(state.time_s <= first_cut)[-1]) if np.any(state.time_s <= first_cut) else 0
+    after = int(np.flatnonzero(state.time_s <= until_s)[-1])
     _draw_tether(local, state, before, {"color": BEFORE_COLOUR, "linewidth": 4.0},
                  f"tether before the cut (t = {float(state.time_s[before]):,.0f} s)")  # fmt: skip
-    _draw_tether(local, state, -1, {"color": "tab:blue", "linewidth": 2.0},
-                 f"the rest at t = {float(state.time_s[-1]):,.0f} s")  # fmt: skip
+    _draw_tether(local, state, after, {"color": "tab:blue", "linewidth": 2.0},
+                 f"the rest at t = {float(state.time_s[after]):,.0f} s")  # fmt: skip
     local.plot(0.0, 0.0, "s", color="tab:blue", markersize=5, label="facility")
     height_km = np.hypot(state.column("facility_position.x"), state.column("facility_position.y")) - EARTH_RADIUS_M
     heights.plot(data.t(state), height_km / METRES_PER_KM, color="tab:blue", linewidth=2.0, label="facility")
@@ -105,7 +112,7 @@ def cut_figure(data: RunData) -> Figure:
         samples = released.select(released.column("id") == piece.id)
         name = f"{released_body_name(scenario, piece.id, piece.end)} ({piece.mass_kg:,.0f} kg)"
         colour = PIECE_COLOURS[number % len(PIECE_COLOURS)]
-        lowest_km = min(lowest_km, _draw_piece(local, heights, data, state, samples, name, colour))
+        lowest_km = min(lowest_km, _draw_piece(local, heights, data, (state, until_s), samples, name, colour))
     for row in rows:
         heights.axvline(float(data.time_in_unit(float(row["time"]))), color=EVENT_COLOUR, linestyle="--",
                         linewidth=1.0, label=f"cut {row['id']} (t = {float(row['time']):,.0f} s)")  # fmt: skip
@@ -114,7 +121,8 @@ def cut_figure(data: RunData) -> Figure:
     local.set_aspect("equal", adjustable="datalim")
     local.set_xlabel("along the facility's track (km)")
     local.set_ylabel("up the facility's local vertical (km)")
-    local.set_title("the pieces seen from the facility", fontsize=10)
+    span = f"t = {first_cut:,.0f} to {float(state.time_s[after]):,.0f} s"
+    local.set_title(f"the pieces seen from the facility, {span} (an orbit of the rest, or to the end)", fontsize=10)
     heights.set_xlabel(f"simulation time ({data.time_unit})")
     heights.set_ylabel("height above the surface (km)")
     heights.set_title("heights", fontsize=10)
@@ -126,16 +134,24 @@ def cut_figure(data: RunData) -> Figure:
 
 
 def _draw_piece(
-    local: Axes, heights: Axes, data: RunData, state: TopicTable, samples: TopicTable, name: str, colour: str
+    local: Axes,
+    heights: Axes,
+    data: RunData,
+    window: tuple[TopicTable, float],
+    samples: TopicTable,
+    name: str,
+    colour: str,
 ) -> float:
-    """One piece's centre's path and its rod at the last sample (left), its height (right); its lowest, km."""
+    """One piece's centre's path and its rod at the last sample up to ``window``'s end (left: ``window`` is the
+    states and that instant, s), its height over the run (right); its lowest height, km."""
+    state, until_s = window
     times = _sample_times(samples)
     positions = np.column_stack([samples.column("position.x"), samples.column("position.y")])
     path: list[NDArray[np.float64]] = []
     last: tuple[int, int] | None = None
     for sample, time_s in enumerate(times):
         index = _state_index(state, float(time_s))
-        if index is None:
+        if index is None or time_s > until_s:
             continue
         path.append(_local_km(positions[sample : sample + 1], _frame(state, index))[0])
         last = (sample, index)
