@@ -139,3 +139,17 @@ def test_a_sever_is_triggered_like_any_event_and_its_body_flies_on_released(tmp_
     state = read_topic(tmp_path / "run", topics.STATE, ["end1_stretched_length", "end1_mass"])
     assert float(state.column("end1_stretched_length")[-1]) == pytest.approx(0.4 * scenario.tether.half_length)
     assert float(state.column("end1_mass")[-1]) == 0.0
+
+
+def test_a_group_cutting_both_ends_tells_both_pieces_by_their_events_names_even_a_few_grams_of_line(
+    tmp_path: Path,
+) -> None:
+    """Half of the 12 m stub below the Shuttle (8.2 g/m) weighs 49 g: told as such, not as 0.0 kg."""
+    severs = [
+        {"id": f"cut_{end}", "kind": "sever", "end": end, "trigger": "time", "time": 10.0, "at": 0.5, "group": "both"}
+        for end in (1, 2)
+    ]
+    text = summarise(_cut_variant(tmp_path, "both_cut", duration=100.0, events=severs))
+    assert "  both: cut end 1's sub-span at u = 0.5 and end 2's sub-span at u = 0.5; cut off: cut_1 (598.7 kg" in text
+    assert "cut_2 (0.0492 kg from end 2, its perigee" in text
+    assert "    debris: 2 pieces; 2 with the perigee above the surface, 0 below it (they return to Earth)" in text

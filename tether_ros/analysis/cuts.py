@@ -46,6 +46,11 @@ def surface_words(radius_m: float) -> str:
     return f"{altitude:,.1f} km above the surface" if altitude >= 0.0 else f"{-altitude:,.1f} km below the surface"
 
 
+def kilograms(mass_kg: float) -> str:
+    """A mass to 0.1 kg, or to 3 significant digits below 1 kg (a few metres of line weigh grams)."""
+    return f"{mass_kg:,.1f} kg" if mass_kg >= 1.0 else f"{mass_kg:.3g} kg"
+
+
 def sever_rows(events: TopicTable) -> list[dict[str, Any]]:
     """The reports of cuts among ``/tether/events``, one mapping of its columns each, in their order."""
     kinds = events.column("kind")
@@ -91,7 +96,7 @@ def cut_lines(scenario: RecordedScenario, events: TopicTable, released: TopicTab
         cut = cut_pieces(row, released)
         pieces += cut
         left = ", ".join(
-            f"{released_body_name(scenario, piece.id, piece.end)} ({piece.mass_kg:,.1f} kg from end {piece.end}, "
+            f"{released_body_name(scenario, piece.id, piece.end)} ({kilograms(piece.mass_kg)} from end {piece.end}, "
             f"its perigee {surface_words(piece.perigee_m)})"
             for piece in cut
         )
