@@ -193,3 +193,15 @@ def test_a_second_sever_of_a_root_cut_ends_the_cli_with_exit_2_before_any_bag(
     assert f"{path}: events[again]: at t = 100.0 s: nothing lies beyond the cut of end 1's sub-span" in err
     assert "Traceback" not in err
     assert not bag.exists()
+
+
+def test_a_second_release_after_a_capture_at_a_cut_end_does_not_blame_the_cut() -> None:
+    """The payload caught at the cut end after the cut, then thrown, is what is missing: not the cut's doing."""
+    events = [
+        _sever("cut", 1, 0.0, 0.5),
+        _capture("catch", 1, 10.0),
+        _release("throw", 1, 20.0, fraction=1.0),
+        _release("again", 1, 30.0, fraction=1.0),
+    ]
+    message = _refusal(_document("v6_tss1r_cut", events))
+    assert message.endswith("case.yaml: events[again]: at t = 30.0 s: end 1 holds no payload to lose")

@@ -101,6 +101,8 @@ class _Replay:
                 raise KeyedValueError(event_key(event.id), f"at t = {event.time} s: {self._why(error, core)}") from None
             if isinstance(core, Sever):
                 self.cut_by[end] = event.id
+            else:
+                self.cut_by.pop(end, None)  # a capture since: what the end holds did not come with the cut
         _refused_as(group[-1], f"at t = {group[-1].time} s: ", check_tether_left, *self.tips.values())
 
     def _why(self, error: EventRefusedError, core: PayloadEvent) -> str:
