@@ -6,6 +6,10 @@ kernels through its plant (the right-hand side, the Jacobian, dense or sparse, a
 initial state and of the integrator's states), with the arrays the plant builds; this module makes the same calls
 on small plants of every motor reaction, so that a run after it loads every kernel from the cache
 (``tests/core/lumped/compiled/test_prewarm.py`` checks a run compiles nothing). Imports numba.
+
+It first deletes the kernels' cache: numba checks a cached kernel against its own source file only, so a kernel
+whose helper in another file (``compiled/arithmetic.py``) changed would load its old machine code. ``make build``
+runs this module again whenever a file of ``compiled/`` changes.
 """
 
 from __future__ import annotations
@@ -13,10 +17,12 @@ from __future__ import annotations
 import math
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 from tether_ros.core.constants import MU_EARTH_M3PS2
+from tether_ros.core.lumped import compiled
 from tether_ros.core.lumped.plant import LumpedPlant
 from tether_ros.core.lumped.settings import LumpedSettings
 from tether_ros.core.physics.model import (
@@ -41,6 +47,17 @@ SEGMENTS = (1, 20)
 """A sub-span's segments in the plants compiled on: a dense Jacobian, and a sparse one (a vector above
 ``jacobian.DENSE_UP_TO`` components)."""
 TORQUE_NM = 1.0
+CACHE_PATTERNS = ("*.nbi", "*.nbc")
+"""numba's cache files: an index per kernel, and its compiled signatures."""
+
+
+def clear_cache(package: Path) -> int:
+    """Deletes numba's cache files of the kernels in ``package`` (its ``__pycache__``); returns how many."""
+    cache = package / "__pycache__"
+    stale = [path for pattern in CACHE_PATTERNS for path in cache.glob(pattern)]
+    for path in stale:
+        path.unlink()
+    return len(stale)
 
 
 def configuration(reaction: MotorReaction) -> Configuration:
@@ -83,6 +100,7 @@ def prewarm() -> int:
 
 def main() -> int:
     started = time.perf_counter()
+    clear_cache(Path(compiled.__file__).parent)
     flown = prewarm()
     print(f"the lumped kernels compiled and cached on {flown} plants in {time.perf_counter() - started:.1f} s")
     return 0

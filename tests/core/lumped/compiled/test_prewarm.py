@@ -77,3 +77,19 @@ def test_a_lumped_run_after_the_prewarm_loads_every_kernel_from_the_cache_and_co
     assert result["codes"] == [0] * len(scenarios)
     assert {name: stats["misses"] for name, stats in result["stats"].items()} == dict.fromkeys(TOP_LEVEL_KERNELS, 0)
     assert all(stats["hits"] > 0 for stats in result["stats"].values()), result["stats"]
+
+
+def test_the_prewarm_first_deletes_the_kernels_cache_files_and_nothing_else(tmp_path: Path) -> None:
+    # numba checks a cached kernel against its own file only: a changed helper elsewhere would load old code
+    from tether_ros.core.lumped.prewarm import clear_cache
+
+    cache = tmp_path / "__pycache__"
+    cache.mkdir()
+    kept = [cache / "rhs.cpython-311.pyc", tmp_path / "rhs.py"]
+    stale = [cache / "rhs.right_hand_side-81.py311.nbi", cache / "rhs.right_hand_side-81.py311.1.nbc"]
+    for path in (*kept, *stale):
+        path.write_bytes(b"x")
+    assert clear_cache(tmp_path) == len(stale)
+    assert [path.exists() for path in stale] == [False, False]
+    assert [path.exists() for path in kept] == [True, True]
+    assert clear_cache(tmp_path / "absent") == 0
