@@ -74,3 +74,24 @@ def test_importing_the_run_loop_loads_neither_the_schema_nor_pydantic() -> None:
     )
     loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert loaded.stdout.strip() == "[]"
+
+
+def test_a_released_body_s_first_message_is_stamped_at_its_release_where_its_position_is() -> None:
+    scenario = load_scenario(SCENARIOS / "demo.yaml")
+    run = Run(build_run(scenario))
+    report = None
+    while run.status is RunStatus.RUNNING and not (report is not None and report.released):
+        report = run.advance(Controls(motor_torque=0.0))
+    assert report is not None
+    assert report.released
+    messages = [fields for topic, fields in outbox.boundary_messages(run, report) if topic is topics.RELEASED]
+    first = {body.id: body for body in report.released}
+    for fields in messages[: len(first)]:
+        body = first[fields["id"]]
+        stamp = fields["header"]["stamp"]
+        stamp_ns = stamp["sec"] * 1_000_000_000 + stamp["nanosec"]
+        assert stamp_ns != run.time_ns  # thrown at an alignment inside the step, not at its end
+        assert abs(stamp_ns - body.release_time * 1e9) <= 1.0  # ns, the stamp's resolution
+        at_release = body.state_at(body.release_time)
+        assert fields["position"] == {"x": at_release.position[0], "y": at_release.position[1], "z": 0.0}
+        assert fields["orbit"]["header"]["stamp"] == stamp

@@ -1,7 +1,8 @@
 """What is published at each step boundary, in order: one list that the dynamics node and headless share.
 
 At the boundary that ends step ``k``: ``/clock`` (every ``clock_every`` steps and at the end), the reports
-of the events applied during the step and the bodies they released, the state, the orbits of the centre of
+of the events applied during the step and the bodies they released (each stamped at its own instant), the
+state, the orbits of the centre of
 mass and the facility every ``orbit_every`` steps, every released body's track and orbit every
 ``released_every`` steps, and the markers every ``markers_every`` steps (the ``publish`` section of the
 scenario). A plant with a shape (the lumped-mass tether) adds ``/tether/shape`` at the start, every
@@ -38,8 +39,11 @@ def boundary_messages(run: Run, report: StepReport | None = None) -> list[Messag
     if report is not None:
         for event in report.events:
             messages.append((topics.EVENTS, convert.event_report_fields(event, convert.time_to_ns(event.time))))
-        for body in report.released:
-            messages.append((topics.RELEASED, convert.released_fields(body.state_at(body.release_time), time_ns)))
+        for body in report.released:  # at its release, stamped then (the message's position is at its stamp)
+            at_release = body.state_at(body.release_time)
+            messages.append(
+                (topics.RELEASED, convert.released_fields(at_release, convert.time_to_ns(body.release_time)))
+            )
     messages.append((topics.STATE, convert.state_fields(outputs, run.step, time_ns, run.event_count)))
     if run.step % publish.orbit_every == 0:
         messages.append((topics.ORBIT, convert.orbit_fields(outputs.com_orbit, time_ns)))
