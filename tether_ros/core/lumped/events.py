@@ -20,7 +20,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from tether_ros.core.errors import EventRefusedError
-from tether_ros.core.lumped.chain import Chain
+from tether_ros.core.lumped.chain import Chain, Cut
 from tether_ros.core.lumped.kinematics import chord, com_vectors, end_vectors
 from tether_ros.core.lumped.layout import LumpedState
 from tether_ros.core.lumped.sever import check_end_joined, sever_outcome
@@ -51,6 +51,10 @@ class EventPlant(Plant[LumpedState], Protocol):
     def configuration(self) -> Configuration: ...
 
     def after(self, configuration: Configuration) -> EventPlant: ...
+
+    def severed(self, configuration: Configuration, cut: Cut) -> EventPlant:
+        """The plant on ``configuration`` with ``cut``'s segment broken too (``sever.py``)."""
+        ...
 
 
 @dataclass(frozen=True)

@@ -115,6 +115,10 @@ class LumpedPlant:
         """The plant with another configuration (after an event), lumped, cut and computed as this one."""
         return LumpedPlant(configuration, self.settings, self.kernels, self.cuts)
 
+    def severed(self, configuration: Configuration, cut: Cut) -> LumpedPlant:
+        """The plant on ``configuration`` with ``cut``'s segment broken too (a ``sever``, ``sever.py``)."""
+        return LumpedPlant(configuration, self.settings, self.kernels, (*self.cuts, cut))
+
     @cached_property
     def _kernel_data(self) -> Any:
         """The compiled kernels' arrays (``compiled.data.KernelData``) of this chain and layout."""

@@ -31,7 +31,7 @@ from tether_ros.core.rigid.sever import severed
 from tether_ros.core.run.plant import Outcome
 
 if TYPE_CHECKING:
-    from tether_ros.core.lumped.plant import LumpedPlant
+    from tether_ros.core.lumped.events import EventPlant
 
 
 def check_end_joined(chain: Chain, end: int) -> None:
@@ -63,7 +63,7 @@ def stored_energy(chain: Chain, state: LumpedState, segment: int) -> float:
 
 
 def sever_outcome(
-    plant: LumpedPlant, state: LumpedState, severs: Sequence[Sever], event_id: str = ""
+    plant: EventPlant, state: LumpedState, severs: Sequence[Sever], event_id: str = ""
 ) -> Outcome[LumpedState]:
     """The plant with the cut segments broken, the state (its chord angle on the new chord's branch), the report
     (``energy_dissipated``: what the broken segments held) and the free chains as released bodies."""
@@ -84,7 +84,7 @@ def sever_outcome(
         cut = Cut(segment, sever.end, later.configuration.end_body(sever.end))
         if all(tip_point == chain.facility_index for tip_point in _tips_after(chain, cut)):
             raise EventRefusedError("at", "the cuts leave no tether: both sub-spans cut at their roots")
-        later = replace(later, configuration=configuration, cuts=(*later.cuts, cut))
+        later = later.severed(configuration, cut)
         released.append(released_chain(chain, state, points, sever.end, f"{event_id or 'body'}.end{sever.end}"))
     after = replace(state, chord_angle=chord(later.chain, state).phi)  # on the old chord angle's branch
     report = event_report(
