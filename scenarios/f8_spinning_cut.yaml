@@ -1,9 +1,10 @@
 # F8 (docs/flexible.md section 3): a cut of the spinning lumped tether (issue 27). F7's Sun tether in Zylon HM,
 # spinning at 0.2308 rad/s with both payloads on, is cut at the middle of end 1's sub-span one second in: the
-# segment there breaks for good, the outer five segments and end 1's 700 kg fly off as a free chain (on
-# /tether/shape with the rest: the points outboard of the broken segment, whose tension stays 0; its centre of
-# mass's orbit on /tether/orbit as the released body cut.end1), the stub recoils and the tension wave runs back
-# to the facility. The cut's report (and its /diagnostics ERROR, tether_cut, in a DDS run) says what left.
+# segment there (its 6th of 10) breaks for good, the 4.5 km of line beyond that segment's middle and end 1's
+# 700 kg fly off as a free chain (on /tether/shape with the rest: the points outboard of the broken segment,
+# whose tension stays 0; its centre of mass's orbit on /tether/orbit as the released body cut.end1), the stub
+# recoils and the tension wave runs back to the facility. The cut's report (and its /diagnostics ERROR,
+# tether_cut, in a DDS run) says what left.
 name: f8_spinning_cut
 description: "F8: the Sun tether in Zylon HM cut at the middle of end 1's sub-span while it spins"
 duration: 10.0                # s, the cut at 1 s, then several trips of the wave
