@@ -15,7 +15,7 @@ from functools import cached_property
 from types import ModuleType
 from typing import Any, ClassVar
 
-from tether_ros.core.enumerations import EventKindName
+from tether_ros.core.enumerations import EventKindName, IntegratorMethod
 from tether_ros.core.lumped import energies
 from tether_ros.core.lumped.chain import Chain
 from tether_ros.core.lumped.events import LUMPED_EVENTS
@@ -49,6 +49,7 @@ from tether_ros.core.run.plant import (
     JacobianFunction,
     Outcome,
     RightHandSide,
+    SolverFactory,
     Vectors,
     check_actuator_limits,
 )
@@ -140,6 +141,14 @@ class LumpedPlant:
             return self._jacobian.bound(controls)
         bound: JacobianFunction = self._compiled_jacobian.bound(controls)
         return bound
+
+    def solver(self, method: IntegratorMethod, controls: Controls) -> SolverFactory | None:
+        """The compiled DOP853 on the compiled kernels (:class:`~tether_ros.core.run.plant.SolverPlant`); the
+        Python reference path, and every other method, run the driver's (scipy's or CVODE's)."""
+        if self.kernels is LumpedKernels.PYTHON:
+            return None
+        factory: SolverFactory | None = compiled_kernels().compiled_solver(self._kernel_data, method, controls)
+        return factory
 
     def bandwidths(self) -> tuple[int, int]:
         """``(lower, upper)`` of the Jacobian's band in the layout (:class:`~tether_ros.core.run.plant.BandedPlant`):

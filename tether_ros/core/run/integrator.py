@@ -1,8 +1,9 @@
 """The one integration driver: solver legs over a plant, control step by control step.
 
-A solver is one of scipy's ``OdeSolver`` classes or SUNDIALS CVODE (:class:`~tether_ros.core.run.cvode.CvodeSolver`,
-the same few members): the driver steps it, samples its dense output and locates stops and triggers on it
-itself, so every method's events mean the same and are found to the same tolerance.
+A solver is one of scipy's ``OdeSolver`` classes, SUNDIALS CVODE (:class:`~tether_ros.core.run.cvode.CvodeSolver`,
+the same few members) or a plant's own (``plant.SolverPlant``: the lumped model's compiled DOP853): the driver
+steps it, samples its dense output and locates stops and triggers on it itself, so every method's events mean the
+same and are found to the same tolerance.
 
 A :class:`Leg` is one solver of the settings' method with the controls held, watching the plant's end
 stops and the pending root triggers at the end of each natural step with solve_ivp's test for terminal
@@ -47,7 +48,15 @@ from tether_ros.core.errors import (
 from tether_ros.core.records.arrays import FloatArray
 from tether_ros.core.records.controls import Controls
 from tether_ros.core.run.cvode import CvodeSolver
-from tether_ros.core.run.plant import BandedPlant, EndStop, JacobianPlant, Plant, StateLayout, StateT
+from tether_ros.core.run.plant import (
+    BandedPlant,
+    EndStop,
+    JacobianPlant,
+    Plant,
+    SolverPlant,
+    StateLayout,
+    StateT,
+)
 from tether_ros.core.run.settings import IntegratorSettings
 from tether_ros.core.run.triggers import (
     RootTrigger,
@@ -220,9 +229,9 @@ class StepBudget:
         self.taken += 1
         return self.taken <= self.limit
 
-    def evaluate(self) -> None:
-        """Count one right-hand-side evaluation; raises :class:`_EvaluationsSpentError` past the limit."""
-        self.evaluations += 1
+    def evaluate(self, count: int = 1) -> None:
+        """Count ``count`` right-hand-side evaluations; raises :class:`_EvaluationsSpentError` past the limit."""
+        self.evaluations += count
         if self.evaluations > self.evaluation_limit:
             raise _EvaluationsSpentError
 
@@ -363,8 +372,11 @@ class Leg(Generic[StateT]):
         self._started = False
         self._dense: Callable[[float], FloatArray] | None = None
         self.steps = 0
+        own = plant.solver(settings.method, controls) if isinstance(plant, SolverPlant) else None
+        if own is not None:
+            options["evaluations"] = self._meter
         try:
-            self._solver: Solver = SOLVERS[settings.method](
+            self._solver: Solver = (own or SOLVERS[settings.method])(
                 self._evaluate,
                 state.time,
                 vector,
@@ -388,6 +400,12 @@ class Leg(Generic[StateT]):
                 raise _NoDerivativeError
             self._started = True
         return derivative
+
+    def _meter(self, count: int) -> int:
+        """A plant's own solver's ``count`` evaluations made without :meth:`_evaluate`, counted against the
+        budget; the evaluations the budget has left."""
+        self.budget.evaluate(count)
+        return self.budget.evaluation_limit - self.budget.evaluations
 
     def _failure(self, error: Exception, time: float, vector: FloatArray) -> IntegrationFailedError:
         """The error of a leg stopped from inside its solver, at the last state the solver accepted."""

@@ -40,6 +40,8 @@ then use instead of differencing the right-hand side; the rigid model does not. 
 banded in its layout may say so (:class:`BandedPlant`), for CVODE's band solver (``integrator.linear_solver``).
 A plant may read the triggers' kinematics straight from the integrator's vector (:class:`VectorKinematicsPlant`):
 the driver then evaluates the alignment and perigee triggers at every solver step without unpacking a state.
+A plant may bring its own solver for a method (:class:`SolverPlant`): the lumped model's compiled DOP853, which
+steps on its compiled right-hand side without a Python call per evaluation.
 """
 
 from __future__ import annotations
@@ -53,7 +55,7 @@ from tether_ros.core.errors import ControlLimitError
 from tether_ros.core.records.arrays import FloatArray
 
 if TYPE_CHECKING:
-    from tether_ros.core.enumerations import EventKindName
+    from tether_ros.core.enumerations import EventKindName, IntegratorMethod
     from tether_ros.core.physics.event_specs import PayloadEvent
     from tether_ros.core.physics.model import ActuatorLimits
     from tether_ros.core.physics.released import ReleasedBody
@@ -139,6 +141,10 @@ Vectors = tuple[FloatArray, FloatArray]
 RightHandSide = Callable[[float, FloatArray], FloatArray]
 JacobianFunction = Callable[[float, FloatArray], Any]
 """``(t, y) -> d f / d y``: a dense array or a scipy sparse matrix, as scipy's implicit solvers take it."""
+SolverFactory = Callable[..., Any]
+"""Called as scipy's ``OdeSolver`` classes are (``fun, t0, y0, t_bound, rtol=, atol=, max_step=, first_step=``)
+with ``evaluations=``, the driver's meter: ``meter(count)`` counts ``count`` right-hand-side evaluations made
+without ``fun`` (raising once the budget is spent) and returns how many are left; gives the driver's ``Solver``."""
 
 
 class StateLayout(Protocol[StateT]):
@@ -203,6 +209,16 @@ class BandedPlant(Protocol):
 
     def bandwidths(self) -> tuple[int, int] | None:
         """``(lower, upper)``: ``d f_i / d y_j`` is zero unless ``-lower <= j - i <= upper``; None if not banded."""
+        ...
+
+
+@runtime_checkable
+class SolverPlant(Protocol):
+    """A plant with a solver of its own for some methods (optional; see the module docstring)."""
+
+    def solver(self, method: IntegratorMethod, controls: Controls) -> SolverFactory | None:
+        """The solver of ``method`` with ``controls`` held (its ``fun`` is ``equations(controls, ...)``),
+        None for the driver's own."""
         ...
 
 

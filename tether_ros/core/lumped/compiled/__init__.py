@@ -12,7 +12,8 @@ from tether_ros.core.lumped.compiled.bound import (
     CompiledEquations,
     CompiledJacobian,
     compiled_point_sums,
+    compiled_solver,
     kernel_data,
 )
 
-__all__ = ["CompiledEquations", "CompiledJacobian", "compiled_point_sums", "kernel_data"]
+__all__ = ["CompiledEquations", "CompiledJacobian", "compiled_point_sums", "compiled_solver", "kernel_data"]

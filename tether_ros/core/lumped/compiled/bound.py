@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
-from functools import cached_property
+from functools import cached_property, partial
+from typing import Any
 
 import numpy as np
 import scipy.sparse
 from numpy.typing import NDArray
 
+from tether_ros.core.enumerations import IntegratorMethod
 from tether_ros.core.lumped.chain import Chain
 from tether_ros.core.lumped.compiled.arithmetic import NUMPY_ABS_FUSED
 from tether_ros.core.lumped.compiled.data import F_TOTAL_MASS, KernelData
+from tether_ros.core.lumped.compiled.dop853 import CompiledDop853
 from tether_ros.core.lumped.compiled.jacobian import jacobian_entries
 from tether_ros.core.lumped.compiled.rhs import IntArray, right_hand_side
 from tether_ros.core.lumped.compiled.sums import (
@@ -31,7 +34,7 @@ from tether_ros.core.lumped.layout import LumpedLayout, LumpedState
 from tether_ros.core.lumped.outputs import PointSums
 from tether_ros.core.records.arrays import FloatArray
 from tether_ros.core.records.controls import Controls
-from tether_ros.core.run.plant import JacobianFunction
+from tether_ros.core.run.plant import JacobianFunction, SolverFactory
 
 
 def kernel_data(chain: Chain, layout: LumpedLayout) -> KernelData:
@@ -39,21 +42,39 @@ def kernel_data(chain: Chain, layout: LumpedLayout) -> KernelData:
     return KernelData.of(chain, layout, NUMPY_ABS_FUSED)
 
 
+def right_hand_side_arrays(data: KernelData) -> tuple[Any, ...]:
+    """:func:`~tether_ros.core.lumped.compiled.rhs.right_hand_side`'s arguments after the state and the torque."""
+    indices = data.indices
+    return (
+        indices.positions, indices.velocities, indices.coordinates, indices.rates, indices.scalars, data.floats,
+        data.integers, data.inverse_masses, data.segment_stiffness, data.segment_damping, data.rigger_mu_masses,
+        data.rigger_offsets,
+    )  # fmt: skip
+
+
 class CompiledEquations:
     """``y' = f(t, y)`` as :class:`~tether_ros.core.lumped.forces.LumpedEquations`, compiled."""
 
     def __init__(self, data: KernelData, controls: Controls) -> None:
         self.torque = controls.motor_torque
-        indices = data.indices
-        self._arguments = (
-            indices.positions, indices.velocities, indices.coordinates, indices.rates, indices.scalars, data.floats,
-            data.integers, data.inverse_masses, data.segment_stiffness, data.segment_damping, data.rigger_mu_masses,
-            data.rigger_offsets,
-        )  # fmt: skip
+        self._arguments = right_hand_side_arrays(data)
 
     def __call__(self, time: float, y: FloatArray) -> FloatArray:
         derivative: FloatArray = right_hand_side(y, self.torque, *self._arguments)
         return derivative
+
+
+COMPILED_SOLVERS: dict[IntegratorMethod, type[CompiledDop853]] = {"DOP853": CompiledDop853}
+"""The methods with a compiled solver on these kernels (the others run scipy's or CVODE's on the equations)."""
+
+
+def compiled_solver(data: KernelData, method: IntegratorMethod, controls: Controls) -> SolverFactory | None:
+    """The compiled solver of ``method`` on these kernels with ``controls`` held, as the driver constructs
+    scipy's solvers; None if ``method`` has none."""
+    solver = COMPILED_SOLVERS.get(method)
+    if solver is None:
+        return None
+    return partial(solver, torque=controls.motor_torque, kernel_arrays=right_hand_side_arrays(data))
 
 
 class CompiledJacobian:
