@@ -28,16 +28,8 @@ from tether_ros.core.records.controls import Controls
 from tether_ros.core.run.integrator import EVALUATIONS_MARGIN, EVALUATIONS_PER_STEP, Leg, StepBudget
 from tether_ros.core.run.settings import IntegratorSettings
 
-from tests.core.lumped.cases import (
-    EXPLICIT,
-    SMALL_TETHER,
-    SOFT_ROOT_STIFFNESS,
-    circular_state,
-    configuration,
-    lumped_start,
-    plant,
-    run,
-)
+from tests.core.cases import EXPLICIT, SMALL_TETHER, SOFT_ROOT_STIFFNESS, circular_state, small_config
+from tests.core.lumped.cases import lumped_start, plant, run
 from tests.core.lumped.compiled.states import OUTRIGGER, REACTIONS
 from tests.core.test_integrator_work import runaway_state
 
@@ -57,7 +49,7 @@ ONE_STEP_TOLERANCE = 1e-13
 
 def soft_plant(reaction: str, damping_ratio: float) -> LumpedPlant:
     """Four segments on soft clamps (steps of a few ms at rtol 1e-11), with that motor reaction."""
-    config = configuration(
+    config = small_config(
         SMALL_TETHER, reaction=MotorReaction(reaction) if reaction != "outrigger" else MotorReaction.INERTIAL,
         outrigger=OUTRIGGER if reaction == "outrigger" else None, tau_max=5.0e4,
     )  # fmt: skip
