@@ -67,14 +67,30 @@ def _norm(x: FloatArray) -> float:
 
 
 @kernel
-def _combine(stages: FloatArray, row: int, y: FloatArray, h: float) -> FloatArray:
-    """``y + (K[:row].T @ A[row, :row]) * h``: the state a stage is evaluated at."""
-    point = np.empty_like(y)
-    for item in range(y.shape[0]):
-        total = 0.0
-        for stage in range(row):
-            total += stages[stage, item] * STAGE_A[row, stage]
-        point[item] = y[item] + total * h
+def _weigh(stages: FloatArray, count: int, weights: FloatArray, total: FloatArray) -> None:
+    """``total = stages[:count].T @ weights[:count]``, each component summed in the stages' order (stage by stage
+    over the whole vector, so that the loop over components vectorises)."""
+    total[:] = 0.0
+    for stage in range(count):
+        weight = weights[stage]
+        for item in range(total.shape[0]):
+            total[item] += stages[stage, item] * weight
+
+
+@kernel
+def _weighted(stages: FloatArray, count: int, weights: FloatArray) -> FloatArray:
+    """:func:`_weigh` into a new vector."""
+    total = np.empty(stages.shape[1])
+    _weigh(stages, count, weights, total)
+    return total
+
+
+@kernel
+def _combine(stages: FloatArray, row: int, y: FloatArray, h: float, point: FloatArray) -> FloatArray:
+    """``point = y + (K[:row].T @ A[row, :row]) * h``: the state a stage is evaluated at."""
+    _weigh(stages, row, STAGE_A[row], point)
+    for item in range(point.shape[0]):
+        point[item] = y[item] + point[item] * h
     return point
 
 
@@ -110,6 +126,7 @@ def step(t: float, y: FloatArray, f: FloatArray, h_abs: float, t_bound: float, d
         h_abs = min_step
     rejected = False
     evaluations = 0
+    point = np.empty(n)
     while True:
         if h_abs < min_step:
             return TOO_SMALL, t, y, 0.0, h_abs, evaluations
@@ -124,29 +141,19 @@ def step(t: float, y: FloatArray, f: FloatArray, h_abs: float, t_bound: float, d
 
         stages[0] = f
         for row in range(1, STAGES):
-            stages[row] = right_hand_side(_combine(stages, row, y, h), torque, *kernel_arrays)
-        y_new = np.empty(n)
-        for item in range(n):
-            total = 0.0
-            for stage in range(STAGES):
-                total += stages[stage, item] * B[stage]
-            y_new[item] = y[item] + h * total
+            stages[row] = right_hand_side(_combine(stages, row, y, h, point), torque, *kernel_arrays)
+        y_new = y + h * _weighted(stages, STAGES, B)
         stages[STAGES] = right_hand_side(y_new, torque, *kernel_arrays)
         evaluations += STAGES
 
+        scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
+        error5 = _weighted(stages, STAGES + 1, E5) / scale
+        error3 = _weighted(stages, STAGES + 1, E3) / scale
         squares5 = 0.0
         squares3 = 0.0
         for item in range(n):
-            scale = atol[item] + np.maximum(abs(y[item]), abs(y_new[item])) * rtol
-            error5 = 0.0
-            error3 = 0.0
-            for stage in range(STAGES + 1):
-                error5 += stages[stage, item] * E5[stage]
-                error3 += stages[stage, item] * E3[stage]
-            error5 /= scale
-            error3 /= scale
-            squares5 += error5 * error5
-            squares3 += error3 * error3
+            squares5 += error5[item] * error5[item]
+            squares3 += error3[item] * error3[item]
         norm5 = math.sqrt(squares5) ** 2  # np.linalg.norm(err5) ** 2, as scipy squares it
         norm3 = math.sqrt(squares3) ** 2
         exact = norm5 == 0.0 and norm3 == 0.0
@@ -170,21 +177,17 @@ def step(t: float, y: FloatArray, f: FloatArray, h_abs: float, t_bound: float, d
 def dense_polynomial(stages: FloatArray, t_old: float, h: float, y_old: FloatArray, y: FloatArray, f: FloatArray,
                      torque: float, kernel_arrays: Any) -> FloatArray:  # fmt: skip
     """scipy's ``DOP853._dense_output_impl``: the three extra stages into ``stages``, then the polynomial."""
+    point = np.empty(y.shape[0])
     for row in range(STAGES + 1, EXTENDED_STAGES):
-        stages[row] = right_hand_side(_combine(stages, row, y_old, h), torque, *kernel_arrays)
-    n = y.shape[0]
-    polynomial = np.empty((INTERPOLATOR_POWER, n))
-    for item in range(n):
-        delta = y[item] - y_old[item]
-        f_old = stages[0, item]
-        polynomial[0, item] = delta
-        polynomial[1, item] = h * f_old - delta
-        polynomial[2, item] = 2 * delta - h * (f[item] + f_old)
-        for row in range(INTERPOLATOR_POWER - 3):
-            total = 0.0
-            for stage in range(EXTENDED_STAGES):
-                total += D[row, stage] * stages[stage, item]
-            polynomial[3 + row, item] = h * total
+        stages[row] = right_hand_side(_combine(stages, row, y_old, h, point), torque, *kernel_arrays)
+    polynomial = np.empty((INTERPOLATOR_POWER, y.shape[0]))
+    delta = y - y_old
+    f_old = stages[0]
+    polynomial[0] = delta
+    polynomial[1] = h * f_old - delta
+    polynomial[2] = 2 * delta - h * (f + f_old)
+    for row in range(INTERPOLATOR_POWER - 3):
+        polynomial[3 + row] = h * _weighted(stages, EXTENDED_STAGES, D[row])
     return polynomial
 
 
