@@ -3,9 +3,10 @@
 numba compiles a kernel for the types of the arguments it is first called with (an array's dtype, dimensions,
 layout and whether it is read-only), then caches that signature on disk (docs/performance.md). A run calls the
 kernels through its plant (the right-hand side, the Jacobian, dense or sparse, and the per-step sums, of an
-initial state and of the integrator's states), with the arrays the plant builds; this module makes the same calls
-on small plants of every motor reaction, so that a run after it loads every kernel from the cache
-(``tests/core/lumped/compiled/test_prewarm.py`` checks a run compiles nothing). Imports numba.
+initial state and of the integrator's states; on DOP853 the compiled DOP853's initial step, step and dense output),
+with the arrays the plant builds; this module makes the same calls on small plants of every motor reaction, so
+that a run after it loads every kernel from the cache (``tests/core/lumped/compiled/test_prewarm.py`` checks a run
+compiles nothing). Imports numba.
 
 It first deletes the kernels' cache: numba checks a cached kernel against its own source file only, so a kernel
 whose helper in another file (``compiled/arithmetic.py``) changed would load its old machine code. ``make build``
@@ -38,6 +39,8 @@ from tether_ros.core.physics.model import (
 from tether_ros.core.physics.tether import UniformTether
 from tether_ros.core.records.controls import Controls
 from tether_ros.core.records.start import StartingMotion
+from tether_ros.core.run.integrator import Leg
+from tether_ros.core.run.settings import IntegratorSettings
 
 ORBIT_RADIUS_M = 7.0e6
 TETHER = UniformTether(half_length=10_000.0, material_density=970.0, cross_section_area=5.0e-6)
@@ -47,6 +50,9 @@ SEGMENTS = (1, 20)
 """A sub-span's segments in the plants compiled on: a dense Jacobian, and a sparse one (a vector above
 ``jacobian.DENSE_UP_TO`` components)."""
 TORQUE_NM = 1.0
+DOP853 = IntegratorSettings(method="DOP853")
+DENSE_SAMPLE_S = 1e-9
+"""s, inside the first step of a DOP853 leg from t = 0: reaching it takes a step and evaluates its dense output."""
 CACHE_PATTERNS = ("*.nbi", "*.nbc")
 """numba's cache files: an index per kernel, and its compiled signatures."""
 
@@ -94,6 +100,7 @@ def prewarm() -> int:
             plant.jacobian(controls, state)(0.0, vector)
             plant.outputs(state, controls)
             plant.outputs(plant.layout.unpack(1.0, vector), controls)
+            Leg(plant, state, controls, DOP853, 1.0).reach(DENSE_SAMPLE_S)  # the compiled DOP853's kernels
             flown += 1
     return flown
 

@@ -79,7 +79,7 @@ class CompiledDop853:
             raise ValueError("`atol` has wrong shape.")
         if np.any(tolerance < 0):
             raise ValueError("`atol` must be positive.")
-        self.atol: FloatArray = np.ascontiguousarray(np.broadcast_to(tolerance, (self.n,)))
+        self.atol: FloatArray = np.array(np.broadcast_to(tolerance, (self.n,)))  # always the kernels' one type
         self.nfev += 1
         self.f: FloatArray = np.array(fun(self.t, self.y), dtype=np.float64)
         self.h_abs = self._first_step(first_step)
