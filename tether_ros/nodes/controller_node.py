@@ -296,21 +296,21 @@ class ControllerNode(Node):
 
     # ---------------------------------------------------------------- SpinTo action
     def on_spin_goal(self, goal: SpinTo.Goal) -> GoalResponse:
-        if self.final is not None:
-            final = self.final
-            problem = f"the run has ended (its last state, step {final.step}, at t = {final.time:.3f} s)"
-        elif self.spin_goal is not None:
-            problem = "another SpinTo goal is running (cancel it first)"
-        else:
-            problem = spin_goal_problem(
-                self.controller, self.scenario, SPIN_TO_TARGETS, goal.target_kind, goal.target, goal.tolerance
-            )
+        problem = self.occupied() or spin_goal_problem(
+            self.controller, self.scenario, SPIN_TO_TARGETS, goal.target_kind, goal.target, goal.tolerance
+        )
         if problem:
             self.get_logger().warning(f"SpinTo goal rejected: {problem}")
             return GoalResponse.REJECT
         return GoalResponse.ACCEPT
 
     async def execute_spin_to(self, handle: ServerGoalHandle) -> SpinTo.Result:
+        # rclpy answers an accepted goal before it runs this: the run's last state, or another goal's start,
+        # may come in between, and the goal would then wait for states that never come, or be lost.
+        if problem := self.occupied():
+            self.get_logger().warning(f"SpinTo aborted before it started: {problem}")
+            handle.abort()
+            return SpinTo.Result(value=math.nan)
         goal: SpinTo.Goal = handle.request
         value_name = SPIN_TO_TARGETS[goal.target_kind]
         # What runs, not what was last set: an event's on_event switch may have changed the modes since.
@@ -326,6 +326,15 @@ class ControllerNode(Node):
         self.get_logger().info(f"SpinTo: {value_name} {goal.target:g} within {tolerance:g}")
         result: SpinTo.Result = await self.spin_goal.done
         return result
+
+    def occupied(self) -> str:
+        """Why no goal can run now ('' when one can): the run has ended, or another goal runs."""
+        if self.final is not None:
+            final = self.final
+            return f"the run has ended (its last state, step {final.step}, at t = {final.time:.3f} s)"
+        if self.spin_goal is not None:
+            return "another SpinTo goal is running (cancel it first)"
+        return ""
 
     def finish_spin_goal(self, result: SpinTo.Result, how: str, restore: bool = False) -> None:
         """End the running goal (``how``: its handle's succeed, abort or canceled); ``restore``: with the
