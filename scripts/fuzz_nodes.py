@@ -172,6 +172,15 @@ class StateSource:
             timeout_s,
         )
 
+    def first_problem(self, timeout_s: float) -> str:
+        """'' once the first state is answered, else what is missing (with the node's matches, for a hang)."""
+        if self.answered(timeout_s):
+            return ""
+        return (
+            f"no command for the first state ({self.publisher.get_subscription_count()} readers of our states, "
+            f"{self.subscription.get_publisher_count()} writers of commands)"
+        )
+
     def answered(self, timeout_s: float, last: bool = False) -> bool:
         """Publish the next state (``last``: the run's last); True once its command came (the last has none)."""
         from tether_ros import cdr, topics
@@ -211,8 +220,9 @@ def fuzz_parameters(node: Any, directory: Path, count: int, rng: random.Random, 
     try:
         client = AsyncParameterClient(node, "controller_node")
         states = StateSource(node, scenario_path)
-        if not client.wait_for_services(timeout_sec=timeout_s * 3) or not states.answered(timeout_s * 3):
-            tally.add(process.failure() or "hang", f"controller_node never answered: {process.output()[-200:]}")
+        problem = "no parameter services" if not client.wait_for_services(timeout_sec=timeout_s * 3) else ""
+        if problem := problem or states.first_problem(timeout_s * 3):
+            tally.add(process.failure() or "hang", f"controller_node: {problem}: {process.output()[-200:]}")
             return tally
         names = list(SETTERS)
         for _ in range(count):
@@ -376,8 +386,9 @@ def fuzz_action(node: Any, directory: Path, count: int, rng: random.Random, time
         spin_to = ActionClient(node, SpinTo, "/controller_node/spin_to")
         parameters = AsyncParameterClient(node, "controller_node")
         states = StateSource(node, scenario_path)
-        if not spin_to.wait_for_server(timeout_sec=timeout_s * 3) or not states.answered(timeout_s * 3):
-            tally.add(process.failure() or "hang", f"controller_node never answered: {process.output()[-200:]}")
+        problem = "no action server" if not spin_to.wait_for_server(timeout_sec=timeout_s * 3) else ""
+        if problem := problem or states.first_problem(timeout_s * 3):
+            tally.add(process.failure() or "hang", f"controller_node: {problem}: {process.output()[-200:]}")
             return tally
         for index in range(count + 1):
             last = index == count  # the last goal comes after the run's last state
