@@ -30,8 +30,6 @@ from tether_ros.nodes.controller_node import ControllerNode
 
 from tests.ros.sim_runs import short_scenario
 
-pytestmark = pytest.mark.ros
-
 WAIT_S = 30.0
 GOAL = SpinTo.Goal(target_kind=SpinTo.Goal.TARGET_SPIN_RATE, target=0.0013, tolerance=2e-5)
 

@@ -18,8 +18,6 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
-from rclpy.node import Node
-from rclpy.parameter import Parameter
 from tether_msgs.msg import PayloadEventReport, PayloadEventRequest
 from tether_msgs.srv import RequestPayloadEvent
 
@@ -27,7 +25,7 @@ from tether_ros import convert, topics
 from tether_ros.core.constants import NANOSECONDS_PER_SECOND
 from tether_ros.core.scenario.bounds import MAX_EVENTS
 from tether_ros.core.scenario.schema import ScenarioError
-from tether_ros.nodes.common import declare, run_node
+from tether_ros.nodes.common import SimulationTimeNode, declare, run_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
 from tether_ros.nodes.errors import NodeError
 from tether_ros.nodes.pending_requests import PendingRequests
@@ -49,9 +47,9 @@ PARAMETERS = (
 )
 
 
-class CaptureEventNode(Node):
+class CaptureEventNode(SimulationTimeNode):
     def __init__(self) -> None:
-        super().__init__(NODE_NAME, parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        super().__init__(NODE_NAME)
         scenario = load_scenario_parameter(self)
         publish_schedule = declare(self, "publish_schedule", True, "publish the scenario's events at start")
         limit = declare(

@@ -16,10 +16,11 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import rclpy
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import ParameterException
 from rclpy.executors import Executor, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 
 from tether_ros.core.errors import CoreError
 from tether_ros.core.scenario.schema import Scenario, ScenarioError, load_scenario
@@ -59,6 +60,28 @@ def declare(
             FloatingPointRange(from_value=float(minimum or 0.0), to_value=float(maximum or 1e300), step=0.0)
         ]
     return node.declare_parameter(name, default, descriptor).value
+
+
+USE_SIM_TIME = "use_sim_time"
+
+
+def _keep_simulation_time(parameters: list[Parameter]) -> SetParametersResult:
+    for parameter in parameters:
+        if parameter.name == USE_SIM_TIME and parameter.value is not True:
+            return SetParametersResult(
+                successful=False, reason=f"{USE_SIM_TIME} stays true: this node runs on the simulation's /clock"
+            )
+    return SetParametersResult(successful=True)
+
+
+class SimulationTimeNode(Node):
+    """A node on the run's /clock: ``use_sim_time`` true, and refused if turned off at runtime (the node would
+    then judge and stamp by the wall clock: capture_event_node refused a request at t = 30 s of a run at 22 s
+    as past, the run being at 1.8e9 s, and stamped what it forwarded so)."""
+
+    def __init__(self, node_name: str, **options: Any) -> None:
+        super().__init__(node_name, parameter_overrides=[Parameter(USE_SIM_TIME, Parameter.Type.BOOL, True)], **options)
+        self.add_on_set_parameters_callback(_keep_simulation_time)
 
 
 def scenario_parameter(node: Node) -> Scenario:

@@ -34,7 +34,6 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterNotDeclaredException
-from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.parameter_service import ParameterService
 from rclpy.task import Future
@@ -50,7 +49,7 @@ from tether_ros.core.physics.model import Configuration, EndBody
 from tether_ros.core.run.build import build_run
 from tether_ros.core.run.control import Command, ControlInputs, Controller
 from tether_ros.nodes import health
-from tether_ros.nodes.common import NodeConfigurationError, declare, run_node, stop_node
+from tether_ros.nodes.common import NodeConfigurationError, SimulationTimeNode, declare, run_node, stop_node
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
 from tether_ros.nodes.controller_tuning import (
     DEFAULT_TOLERANCE,
@@ -160,13 +159,9 @@ class AtomicParameterService(ParameterService):
         return response
 
 
-class ControllerNode(Node):
+class ControllerNode(SimulationTimeNode):
     def __init__(self) -> None:
-        super().__init__(
-            NODE_NAME,
-            parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, True)],
-            start_parameter_services=False,
-        )
+        super().__init__(NODE_NAME, start_parameter_services=False)
         self.parameter_service = AtomicParameterService(self)
         scenario = self.scenario = load_scenario_parameter(self)
         self.command_subscribers = declare(

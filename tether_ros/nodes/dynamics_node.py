@@ -32,8 +32,6 @@ from operator import itemgetter
 
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
-from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock as ClockMessage
 from tether_msgs.msg import (
     OrbitElements,
@@ -57,7 +55,14 @@ from tether_ros.core.scenario.bounds import MAX_EVENTS
 from tether_ros.core.scenario.schema import ScenarioError
 from tether_ros.nodes import health
 from tether_ros.nodes.command_window import CommandWindow, clamped
-from tether_ros.nodes.common import ACK_TIMEOUT_S, NodeConfigurationError, declare, run_node, stop_node
+from tether_ros.nodes.common import (
+    ACK_TIMEOUT_S,
+    NodeConfigurationError,
+    SimulationTimeNode,
+    declare,
+    run_node,
+    stop_node,
+)
 from tether_ros.nodes.common import scenario_parameter as load_scenario_parameter
 from tether_ros.nodes.graph import UNNAMED, foreign_publishers
 from tether_ros.nodes.rclpy_qos import to_rclpy
@@ -110,9 +115,9 @@ PARAMETERS = (
 )
 
 
-class DynamicsNode(Node):
+class DynamicsNode(SimulationTimeNode):
     def __init__(self) -> None:
-        super().__init__(NODE_NAME, parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        super().__init__(NODE_NAME)
         scenario = load_scenario_parameter(self)
         names = " or ".join(repr(mode) for mode in TIME_MODES)
         self.mode = declare(self, "mode", scenario.time.mode, names)
