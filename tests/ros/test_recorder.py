@@ -148,3 +148,31 @@ def test_an_existing_output_directory_is_refused(tmp_path: Path, ros_environment
     out, _ = recorder.communicate(timeout=PROCESS_TIMEOUT_S)
     assert recorder.returncode == 1
     assert "exists already" in out
+
+
+def test_a_recorder_on_simulation_time_still_finds_the_topics_that_appear_before_the_first_clock(
+    tmp_path: Path, ros_environment: dict[str, str]
+) -> None:
+    # Its discovery ran on the node's clock: with use_sim_time true, frozen at 0 until a /clock came, and the
+    # publisher, waiting for its subscribers before its first /clock, waited in vain: nothing recorded.
+    bag = tmp_path / "sim_time"
+    recorder = _recorder(bag, ros_environment, "use_sim_time:=true")
+    processes = [recorder]
+    try:
+        assert recorder.stderr is not None
+        while "recording into" not in (line := recorder.stderr.readline()):  # up before the topics appear
+            assert line, f"the recorder ended: {recorder.communicate(timeout=PROCESS_TIMEOUT_S)}"
+        publisher = _publisher(ros_environment, BASE_RATE_HZ)
+        processes.append(publisher)
+        _, err = publisher.communicate(timeout=PROCESS_TIMEOUT_S)
+        assert publisher.returncode == 0, err
+        _wait_until_recorded(bag, 2 * MESSAGES + LATCHED)
+        recorder.send_signal(signal.SIGINT)
+        _, recorder_err = recorder.communicate(timeout=PROCESS_TIMEOUT_S)
+        assert recorder.returncode == 0, recorder_err
+    finally:
+        for process in processes:
+            if process.poll() is None:
+                process.kill()
+                process.communicate()
+    _assert_every_message_once_in_order(bag)

@@ -28,6 +28,7 @@ from typing import Any
 
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # type: ignore[import-untyped]
+from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.executors import Executor
 from rclpy.node import Node
@@ -176,9 +177,12 @@ class Recorder(Node):
         self._ignored: set[str] = set()
         self._clock_ns = 0
         self._discover()
-        self.create_timer(self.settings.discovery_period_s, self._discover)
+        # Wall periods whatever use_sim_time says: on simulation time they stood still until the first /clock,
+        # and a publisher waiting for the recorder's subscription before its first /clock waited for ever.
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(self.settings.discovery_period_s, self._discover, clock=wall)
         if self.settings.flush_period_s > 0:
-            self.create_timer(self.settings.flush_period_s, self._writer.flush)
+            self.create_timer(self.settings.flush_period_s, self._writer.flush, clock=wall)
         self.get_logger().info(f"recording into {self.settings.output}")
 
     # ------------------------------------------------------------------ parameters
