@@ -131,3 +131,30 @@ def test_use_sim_time_cannot_be_turned_off_at_runtime_on_a_node_that_runs_on_the
     assert "use_sim_time" in response.results[0].reason
     assert parameter_value_to_python(values[0]) is True
     assert "Traceback" not in log
+
+
+@pytest.mark.parametrize(
+    ("node_name", "parameter"),
+    [("capture_event_node", f"scenario:={ROOT / 'scenarios' / 's3_motorised_circular.yaml'}"),
+     ("recorder", "output:={bag}")],
+)  # fmt: skip
+def test_a_parameter_without_a_name_is_refused_and_declares_nothing(
+    tmp_path: Path, ros_environment: dict[str, str], client: Node, node_name: str, parameter: str
+) -> None:
+    # rclpy's check for undeclared names skips a falsy one: '' was declared by any set_parameters naming it.
+    command = [str(EXECUTABLES / node_name), "--ros-args", "-p", parameter.format(bag=tmp_path / "bag")]
+    process = subprocess.Popen(
+        command, env=ros_environment, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+    try:
+        parameters = AsyncParameterClient(client, node_name)
+        assert parameters.wait_for_services(timeout_sec=START_TIMEOUT_S), f"no parameter services of {node_name}"
+        names = _answer(client, parameters.list_parameters()).result.names
+        response = _answer(client, parameters.set_parameters([Parameter("", value=1.0)]))
+        names_after = _answer(client, parameters.list_parameters()).result.names
+    finally:
+        process.send_signal(signal.SIGINT)
+        log = process.communicate(timeout=START_TIMEOUT_S)[0]
+    assert not response.results[0].successful, log
+    assert "name" in response.results[0].reason
+    assert names_after == names

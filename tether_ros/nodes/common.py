@@ -65,6 +65,13 @@ def declare(
 USE_SIM_TIME = "use_sim_time"
 
 
+def _refuse_unnamed(parameters: list[Parameter]) -> SetParametersResult:
+    # rclpy's check for undeclared names skips a falsy one: set_parameters naming '' declared it.
+    if any(not parameter.name for parameter in parameters):
+        return SetParametersResult(successful=False, reason="a parameter needs a name ('' is none)")
+    return SetParametersResult(successful=True)
+
+
 def _keep_simulation_time(parameters: list[Parameter]) -> SetParametersResult:
     for parameter in parameters:
         if parameter.name == USE_SIM_TIME and parameter.value is not True:
@@ -74,7 +81,15 @@ def _keep_simulation_time(parameters: list[Parameter]) -> SetParametersResult:
     return SetParametersResult(successful=True)
 
 
-class SimulationTimeNode(Node):
+class TetherNode(Node):
+    """A node of the package: its parameter services refuse a parameter without a name."""
+
+    def __init__(self, node_name: str, **options: Any) -> None:
+        super().__init__(node_name, **options)
+        self.add_on_set_parameters_callback(_refuse_unnamed)
+
+
+class SimulationTimeNode(TetherNode):
     """A node on the run's /clock: ``use_sim_time`` true, and refused if turned off at runtime (the node would
     then judge and stamp by the wall clock: capture_event_node refused a request at t = 30 s of a run at 22 s
     as past, the run being at 1.8e9 s, and stamped what it forwarded so)."""

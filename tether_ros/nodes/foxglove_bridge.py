@@ -13,13 +13,11 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from rclpy.node import Node
-
 from tether_ros import topics
 from tether_ros.core.registry import DEFAULT_MODEL, MODELS
 from tether_ros.live_view.server import DEFAULT_HOST, LiveView, LiveViewError
 from tether_ros.nodes import health
-from tether_ros.nodes.common import NodeConfigurationError, declare, message_class, run_node
+from tether_ros.nodes.common import NodeConfigurationError, TetherNode, declare, message_class, run_node
 from tether_ros.nodes.rclpy_qos import to_rclpy
 from tether_ros.runner.protocol import FOXGLOVE_DEFAULT_PORT, FOXGLOVE_PREFIX
 
@@ -40,7 +38,7 @@ PARAMETERS = (
 )
 
 
-class FoxgloveBridge(Node):
+class FoxgloveBridge(TetherNode):
     def __init__(self) -> None:
         super().__init__(NODE_NAME)
         host = declare(self, "host", DEFAULT_HOST, "address the server binds to")

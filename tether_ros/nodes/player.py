@@ -26,7 +26,6 @@ import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # type: ignore[import-untyped]
 from rclpy.duration import Duration
 from rclpy.exceptions import ParameterUninitializedException
-from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -36,7 +35,7 @@ from tether_ros import topics
 from tether_ros.bags.errors import BagError
 from tether_ros.bags.reader import BagReader
 from tether_ros.core.constants import NANOSECONDS_PER_SECOND
-from tether_ros.nodes.common import ACK_TIMEOUT_S, message_class, parse_help
+from tether_ros.nodes.common import ACK_TIMEOUT_S, TetherNode, message_class, parse_help
 from tether_ros.nodes.errors import NodeError
 from tether_ros.nodes.rclpy_qos import publisher_for_recorded
 from tether_ros.runner.pacing import MAX_SLEEP_S
@@ -69,7 +68,7 @@ class PlaySettings:
     queue_depth: int
 
 
-class Player(Node):
+class Player(TetherNode):
     """The player node; :meth:`play` publishes the bag once (or until stopped when looping)."""
 
     def __init__(

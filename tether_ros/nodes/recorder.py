@@ -31,7 +31,6 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.executors import Executor
-from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import try_shutdown
@@ -43,7 +42,7 @@ from tether_ros.bags.stamps import leading_time_ns, starts_with_time
 from tether_ros.bags.types import project_typestore
 from tether_ros.bags.writer import COMPRESSIONS, DEFAULT_CHUNK_SIZE_BYTES, BagWriter, WriterOptions
 from tether_ros.core.constants import NANOSECONDS_PER_SECOND
-from tether_ros.nodes.common import SPIN_TIMEOUT_S, make_executor, message_class, parse_help
+from tether_ros.nodes.common import SPIN_TIMEOUT_S, TetherNode, make_executor, message_class, parse_help
 from tether_ros.nodes.rclpy_qos import from_rclpy, subscription_for_offers
 
 NODE_NAME = "recorder"
@@ -164,7 +163,7 @@ class RecorderSettings:
         return topic not in self.exclude and (not self.topics or topic in self.topics)
 
 
-class Recorder(Node):
+class Recorder(TetherNode):
     """The recorder node; :meth:`close` must be called to finish the bag."""
 
     def __init__(self, **node_options: Any) -> None:
