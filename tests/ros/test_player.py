@@ -168,3 +168,31 @@ def test_tether_play_with_wait_timeout_0_waits_for_a_subscriber_with_no_limit(
             player.communicate()
     assert status == 0, err
     assert received["steps"] == list(range(STEPS))
+
+
+def test_the_player_node_answers_its_parameter_services_while_it_waits_for_a_subscriber(
+    bag: Path, ros_environment: dict[str, str]
+) -> None:
+    # It never spun: its parameter services were offered and never answered (ros2 param get waited for ever).
+    import rclpy
+    from rclpy.parameter import parameter_value_to_python
+    from rclpy.parameter_client import AsyncParameterClient
+
+    parameters = [f"bag:={bag}", "rate:=2.5", "wait_for_topics:=[/tether/state]", "wait_timeout_s:=0.0"]
+    arguments = [argument for parameter in parameters for argument in ("-p", parameter)]
+    player = start_python(["-m", "tether_ros.nodes.player", "--ros-args", *arguments], ros_environment)
+    rclpy.init()
+    try:
+        node = rclpy.create_node("operator")
+        client = AsyncParameterClient(node, "player")
+        assert client.wait_for_services(timeout_sec=PROCESS_TIMEOUT_S), "no parameter services of the player"
+        future = client.get_parameters(["rate"])
+        rclpy.spin_until_future_complete(node, future, timeout_sec=PROCESS_TIMEOUT_S)
+        node.destroy_node()
+    finally:
+        rclpy.shutdown()
+        player.send_signal(signal.SIGINT)
+        status, err = _finish(player)
+    assert future.done(), "the player never answered get_parameters"
+    assert parameter_value_to_python(future.result().values[0]) == 2.5
+    assert status == 0, err

@@ -26,6 +26,8 @@ import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # type: ignore[import-untyped]
 from rclpy.duration import Duration
 from rclpy.exceptions import ParameterUninitializedException
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -227,6 +229,19 @@ class Player(TetherNode):
                 self.get_logger().warning(f"{publisher.topic_name}: not every message was acknowledged")
 
 
+def _spun_while(node: Node, work: Callable[[], int]) -> int:
+    """``work()`` while an executor thread answers ``node``'s services (its parameters: ``ros2 param get``)."""
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    spinner = threading.Thread(target=executor.spin, name="player services", daemon=True)
+    spinner.start()
+    try:
+        return work()
+    finally:
+        executor.shutdown()
+        spinner.join()
+
+
 def run(
     args: list[str] | None = None,
     parameter_overrides: Sequence[Parameter] = (),
@@ -244,7 +259,7 @@ def run(
     player: Player | None = None
     try:
         player = Player(stop, tap, parameter_overrides=list(parameter_overrides))
-        published = player.play()
+        published = _spun_while(player, player.play)
         player.get_logger().info(f"published {published} messages from {player.settings.bag}")
     except SubscriberWaitError as error:
         print(f"player: {error}", file=sys.stderr, flush=True)
