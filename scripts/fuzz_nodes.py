@@ -17,6 +17,12 @@ Each surface gets generated inputs (seeded) sent to a running node, and each inp
                          this script with generated commands (huge, non-finite, for past and far-future
                          steps, then the step's own): the run must end with exit 0 and every state, each
                          applied torque within tau_max (else wrong or loss); one input per run
+    node parameters      set_parameters on each node of the package started alone (capture_event_node,
+                         controller_node but its runtime tuning, dynamics_node, recorder, foxglove_bridge,
+                         player), --count requests each of one to three parameters, declared or not, with
+                         values of every type: taken only if declared, writable, of its type and not
+                         use_sim_time off on a node on /clock, reading back as set or as it was, and no
+                         parameter coming or going (else wrong); each node ends with exit 0 on SIGINT
 
     traceback   a Python traceback in the node's output;   hang   no answer within --timeout
     wrong       an answer other than the in-process check's, or a value not as it must be;   loss   lost data
@@ -50,7 +56,7 @@ from typing import Any
 REPOSITORY_ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPOSITORY_ROOT))
 
-SURFACES = ("runtime parameters", "service", "action", "external controller")
+SURFACES = ("runtime parameters", "service", "action", "external controller", "node parameters")
 COLUMNS = ("clean", "traceback", "hang", "wrong", "loss")
 EXAMPLES_SHOWN = 3
 SCENARIOS = REPOSITORY_ROOT / "scenarios"
@@ -495,6 +501,100 @@ def fuzz_external(node: Any, directory: Path, runs: int, rng: random.Random, tim
     return tally
 
 
+def _parameter_targets(directory: Path) -> list[tuple[str, bool, list[str]]]:
+    """(node, on simulation time, its parameters): every node of the package, started alone, waiting (the
+    player for a reader of /tether/state that never comes)."""
+    from tests.ros.sim_runs import short_scenario
+
+    bag = directory / "played"
+    scenario = short_scenario(directory)
+    command = [sys.executable, "-m", "tether_ros.cli.main", "sim", str(scenario), "--headless", "-q", "-o", str(bag)]
+    subprocess.run(command, cwd=REPOSITORY_ROOT, check=True, capture_output=True)
+    s3, s6 = SCENARIOS / "s3_motorised_circular.yaml", SCENARIOS / "s6_loss_circular_50.yaml"
+    return [
+        ("capture_event_node", True, [f"scenario:={s3}"]),
+        ("controller_node", True, [f"scenario:={s6}", "command_subscribers:=0"]),
+        ("dynamics_node", True, [f"scenario:={s3}", "startup_timeout:=0.0"]),
+        ("recorder", False, [f"output:={directory / 'recorded'}"]),
+        ("foxglove_bridge", False, ["port:=0"]),
+        ("player", False, [f"bag:={bag}", "wait_for_topics:=[/tether/state]", "wait_timeout_s:=0.0"]),
+    ]
+
+
+def fuzz_node_parameters(node: Any, directory: Path, count: int, rng: random.Random, timeout_s: float) -> Tally:
+    from rclpy.parameter import Parameter, parameter_value_to_python
+    from rclpy.parameter_client import AsyncParameterClient
+
+    from tether_ros.nodes.controller_tuning import SETTERS
+    from tether_ros.runner.processes import executable
+
+    from tests.fuzz.node_parameters import Declared, request, same, taken
+
+    tally = Tally("node parameters")
+    for name, simulation_time, parameters in _parameter_targets(directory):
+        arguments = [arg for parameter in parameters for arg in ("-p", parameter)]
+        process = NodeProcess([str(executable(name)), "--ros-args", *arguments], directory / f"{name}.log")
+        try:
+            client = AsyncParameterClient(node, name)
+            listed: Any = client.wait_for_services(timeout_sec=timeout_s * 3) and _answer(
+                node, client.list_parameters(), timeout_s
+            )
+            described = listed and _answer(node, client.describe_parameters(listed.result.names), timeout_s)
+            if not described:
+                tally.add(process.failure() or "hang", f"{name}: no parameter services: {process.output()[-200:]}")
+                continue
+            listed_names = list(listed.result.names)
+            # One unset parameter (a string array declared without a value) empties a get_parameters answer.
+            names = [
+                n for n in listed_names if (got := _answer(node, client.get_parameters([n]), timeout_s)) and got.values
+            ]
+            declared = [Declared(d.name, d.type, d.read_only) for d in described.descriptors]
+            by_name = {parameter.name: parameter for parameter in declared}
+            skipped = frozenset(SETTERS) if name == "controller_node" else frozenset()  # their own surface
+            for _ in range(count):
+                changes = request(rng, declared, skipped)
+                what = f"{name}: " + ", ".join(change.text() for change in changes)
+                expected = [taken(change, by_name, simulation_time) for change in changes]
+                if name == "controller_node":  # its set_parameters takes a request whole
+                    expected = [all(expected)] * len(expected)
+                before = _answer(node, client.get_parameters(names), timeout_s)
+                sent = [Parameter(change.name, Parameter.Type(change.type), change.value) for change in changes]
+                response = _answer(node, client.set_parameters(sent), timeout_s)
+                after = _answer(node, client.get_parameters(names), timeout_s)
+                relisted = _answer(node, client.list_parameters(), timeout_s)
+                if None in (before, response, after, relisted):
+                    tally.add(process.failure() or "hang", what)
+                    break
+                old = dict(zip(names, (parameter_value_to_python(v) for v in before.values), strict=True))
+                new = dict(zip(names, (parameter_value_to_python(v) for v in after.values), strict=True))
+                results = [result.successful for result in response.results]
+                changed = sorted(set(relisted.result.names) ^ set(listed_names))
+                if results != expected:
+                    reasons = [result.reason[:60] for result in response.results]
+                    tally.add("wrong", f"{what}: taken {results} ({reasons}), must be {expected}")
+                elif changed:
+                    tally.add("wrong", f"{what}: the parameters {changed} came or went")
+                    listed_names = list(relisted.result.names)
+                elif any(
+                    not same(new[change.name], change.value if ok else old[change.name])
+                    for change, ok in zip(changes, results, strict=True)
+                    if change.name in new
+                ):
+                    tally.add("wrong", f"{what}: the values read back are {[new.get(c.name) for c in changes]}")
+                elif process.failure():
+                    tally.add(process.failure(), f"{what}: {process.output()[-300:]}")
+                    break
+                else:
+                    tally.add("clean")
+        finally:
+            process.stop()
+        if process.failure() == "traceback":
+            tally.add("traceback", f"{name}: {process.output()[-300:]}")
+        elif process.process.returncode != 0:
+            tally.add("loss", f"{name}: exit {process.process.returncode} on SIGINT: {process.output()[-200:]}")
+    return tally
+
+
 @contextmanager
 def _ros_domain() -> Iterator[None]:
     """A ROS domain of the campaign's own (reserved as the tests reserve theirs), localhost discovery."""
@@ -530,8 +630,10 @@ def main(argv: list[str] | None = None) -> int:
                         tallies.append(fuzz_service(node, Path(name), args.count, rng, args.timeout))
                     elif surface == "action":
                         tallies.append(fuzz_action(node, Path(name), args.count, rng, args.timeout))
-                    else:
+                    elif surface == "external controller":
                         tallies.append(fuzz_external(node, Path(name), args.runs, rng, args.timeout))
+                    else:
+                        tallies.append(fuzz_node_parameters(node, Path(name), args.count, rng, args.timeout))
                 finally:
                     node.destroy_node()
                 print(tallies[-1].line(), flush=True)
