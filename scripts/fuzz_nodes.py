@@ -12,7 +12,9 @@ Each surface gets generated inputs (seeded) sent to a running node, and each inp
     action               SpinTo goals on controller_node (S6) with generated kinds, targets and tolerances:
                          rejected or accepted as the in-process checks say (else wrong); an accepted one is
                          cancelled and must answer, with the modes before it restored (else wrong); at the
-                         end, a goal running at the run's last state must be aborted, one after it rejected
+                         end, pairs of goals sent at once (one per five): at most one runs, every accepted
+                         one is answered; then a goal running at the run's last state must be aborted, one
+                         after it rejected
     external controller  `tether sim --controller external` runs of S3 (tau_max 25 MN m, 20 steps) answered by
                          this script with generated commands (huge, non-finite, for past and far-future
                          steps, then the step's own): the run must end with exit 0 and every state, each
@@ -59,6 +61,8 @@ sys.path.insert(0, str(REPOSITORY_ROOT))
 SURFACES = ("runtime parameters", "service", "action", "external controller", "node parameters")
 COLUMNS = ("clean", "traceback", "hang", "wrong", "loss")
 EXAMPLES_SHOWN = 3
+PAIR_EVERY = 5
+"""The action surface sends one pair of goals at once per this many single goals."""
 SCENARIOS = REPOSITORY_ROOT / "scenarios"
 TAU_MAX = 25.0e6
 CLOCK_S = 22
@@ -348,6 +352,59 @@ def fuzz_service(node: Any, directory: Path, count: int, rng: random.Random, tim
     return tally
 
 
+def _spin_goal(rng: random.Random, goal_type: Any) -> Any:
+    tolerance = float(rng.choice((0.0, 0.0, 1e-5, 1.0, -1.0, math.nan, math.inf)))
+    target = float(rng.choice((*HOSTILE, 500.0)))
+    return goal_type(target_kind=rng.choice((0, 1, 1, 2)), target=target, tolerance=tolerance)
+
+
+def _goal_pair(node: Any, spin_to: Any, parameters: Any, states: StateSource, pair: list[Any], model: Any,
+               scenario: Any, tally: Tally, process: NodeProcess, timeout_s: float) -> bool:  # fmt: skip
+    """Two goals sent at once (two operators): each refused by the in-process checks is rejected, at most one
+    runs, and every accepted one is answered, the modes restored after the cancel of the one that ran (else
+    wrong or hang). False once the node no longer answers."""
+    from action_msgs.msg import GoalStatus
+    from rclpy.parameter import parameter_value_to_python
+
+    from tether_ros.nodes.controller_node import SPIN_TO_TARGETS
+    from tether_ros.nodes.controller_tuning import apply, spin_goal_changes, spin_goal_problem, tuned
+
+    what = " and ".join(f"kind {g.target_kind} target {g.target:g} tolerance {g.tolerance:g}" for g in pair)
+    what = f"{what}, at once"
+    handles = [_answer(node, future, timeout_s) for future in [spin_to.send_goal_async(goal) for goal in pair]]
+    if any(handle is None for handle in handles):
+        tally.add(process.failure() or "hang", f"{what}: no goal response")
+        return False
+    allowed = [not spin_goal_problem(model, scenario, SPIN_TO_TARGETS, g.target_kind, g.target, g.tolerance)
+               for g in pair]  # fmt: skip
+    accepted = [(goal, handle) for goal, handle in zip(pair, handles, strict=True) if handle.accepted]
+    states.answered(timeout_s)
+    for _, handle in accepted:
+        _answer(node, handle.cancel_goal_async(), timeout_s)
+    results = [_answer(node, handle.get_result_async(), timeout_s) for _, handle in accepted]
+    modes = _answer(node, parameters.get_parameters(["modes"]), timeout_s)
+    if any(result is None for result in results) or modes is None:
+        tally.add(process.failure() or "hang", f"{what}: an accepted goal never answered")
+        return False
+    statuses = [result.status for result in results]
+    ran = [(goal, status) for (goal, _), status in zip(accepted, statuses, strict=True)
+           if status != GoalStatus.STATUS_ABORTED]  # fmt: skip
+    restored = list(parameter_value_to_python(modes.values[0]))
+    if any(handle.accepted and not ok for handle, ok in zip(handles, allowed, strict=True)):
+        tally.add("wrong", f"{what}: accepted {[h.accepted for h in handles]}, the in-process checks say {allowed}")
+    elif len(ran) > 1 or any(s not in (GoalStatus.STATUS_CANCELED, GoalStatus.STATUS_SUCCEEDED) for _, s in ran):
+        tally.add("wrong", f"{what}: statuses {statuses} after the cancels (at most one may run)")
+    elif not any(s == GoalStatus.STATUS_SUCCEEDED for _, s in ran) and restored != list(model.modes):
+        tally.add("wrong", f"{what}: modes {restored} after the cancels, {list(model.modes)} before")
+    else:
+        tally.add("clean")
+    for goal, status in ran:
+        if status == GoalStatus.STATUS_SUCCEEDED:  # the loop holds the target: the model too
+            changes = spin_goal_changes(model, SPIN_TO_TARGETS[goal.target_kind], goal.target)
+            apply(model, tuned(model, changes, scenario))
+    return True
+
+
 def _end_run(node: Any, spin_to: Any, states: StateSource, goal: Any, tally: Tally, process: NodeProcess,
              timeout_s: float) -> bool:  # fmt: skip
     """Publish the run's last state while ``goal`` runs: True once the node has taken it (the goal aborted, as
@@ -398,10 +455,12 @@ def fuzz_action(node: Any, directory: Path, count: int, rng: random.Random, time
             return tally
         for index in range(count + 1):
             last = index == count  # the last goal comes after the run's last state
-            tolerance = float(rng.choice((0.0, 0.0, 1e-5, 1.0, -1.0, math.nan, math.inf)))
-            target = float(rng.choice((*HOSTILE, 500.0)))
-            goal = SpinTo.Goal(target_kind=rng.choice((0, 1, 1, 2)), target=target, tolerance=tolerance)
+            goal = _spin_goal(rng, SpinTo.Goal)
             if last:
+                pairs = ([_spin_goal(rng, SpinTo.Goal) for _ in range(2)] for _ in range(max(1, count // PAIR_EVERY)))
+                if not all(_goal_pair(node, spin_to, parameters, states, pair, model, scenario, tally, process,
+                                      timeout_s) for pair in pairs):  # fmt: skip
+                    break
                 goal = SpinTo.Goal(target_kind=0, target=0.0013, tolerance=1e-5)
                 if not _end_run(node, spin_to, states, goal, tally, process, timeout_s):
                     break
