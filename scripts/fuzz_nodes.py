@@ -20,9 +20,9 @@ Each surface gets generated inputs (seeded) sent to a running node, and each inp
                          steps, then the step's own): the run must end with exit 0 and every state, each
                          applied torque within tau_max (else wrong or loss); one input per run
     node parameters      set_parameters on each node of the package started alone (capture_event_node,
-                         controller_node but its runtime tuning, dynamics_node, recorder, foxglove_bridge,
-                         player), --count requests each of one to three parameters, declared or not, with
-                         values of every type: taken only if declared, writable, of its type and not
+                         controller_node, its tuning only with values of other types, dynamics_node,
+                         recorder, foxglove_bridge, player), --count requests each of one to three
+                         parameters, declared or not, with values of every type: taken only if declared, writable, of its type and not
                          use_sim_time off on a node on /clock, reading back as set or as it was, and no
                          parameter coming or going (else wrong); each node ends with exit 0 on SIGINT
 
@@ -609,9 +609,9 @@ def fuzz_node_parameters(node: Any, directory: Path, count: int, rng: random.Ran
             ]
             declared = [Declared(d.name, d.type, d.read_only) for d in described.descriptors]
             by_name = {parameter.name: parameter for parameter in declared}
-            skipped = frozenset(SETTERS) if name == "controller_node" else frozenset()  # their own surface
+            other_types = frozenset(SETTERS) if name == "controller_node" else frozenset()  # their own surface
             for _ in range(count):
-                changes = request(rng, declared, skipped)
+                changes = request(rng, declared, other_types)
                 what = f"{name}: " + ", ".join(change.text() for change in changes)
                 expected = [taken(change, by_name, simulation_time) for change in changes]
                 if name == "controller_node":  # its set_parameters takes a request whole

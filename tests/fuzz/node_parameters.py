@@ -60,15 +60,19 @@ class Change:
         return f"{self.name[:40]!r} = {self.value!r:.40}"
 
 
-def request(rng: random.Random, declared: Sequence[Declared], skipped: frozenset[str]) -> list[Change]:
-    """One to three changes, one per name: mostly of declared parameters (not ``skipped``), some undeclared."""
-    names = [parameter.name for parameter in declared if parameter.name not in skipped]
+def request(rng: random.Random, declared: Sequence[Declared], other_types: frozenset[str]) -> list[Change]:
+    """One to three changes, one per name: mostly of declared parameters, some undeclared; a name of
+    ``other_types`` (one whose values of its type another surface judges) only with a value of another type."""
+    names = [parameter.name for parameter in declared]
+    by_name = {parameter.name: parameter for parameter in declared}
     changes: dict[str, Change] = {}
     for _ in range(rng.randint(1, 3)):
         name = rng.choice(UNDECLARED) if rng.random() < 0.25 else rng.choice([*names, USE_SIM_TIME])
-        by_name = {parameter.name: parameter for parameter in declared}
-        if name in by_name and rng.random() < 0.4:  # its own type: only read-only-ness or use_sim_time refuses
-            type_, value = rng.choice([pair for pair in VALUES if pair[0] == by_name[name].type] or list(VALUES))
+        own = [pair for pair in VALUES if name in by_name and pair[0] == by_name[name].type]
+        if name in other_types:
+            type_, value = rng.choice([pair for pair in VALUES if pair not in own])
+        elif own and rng.random() < 0.4:  # its own type: only read-only-ness or use_sim_time refuses
+            type_, value = rng.choice(own)
         else:
             type_, value = rng.choice(VALUES)
         changes[name] = Change(name, type_, value)
