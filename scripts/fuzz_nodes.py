@@ -12,11 +12,19 @@ Each surface gets generated inputs (seeded) sent to a running node, and each inp
     action               SpinTo goals on controller_node (S6) with generated kinds, targets and tolerances:
                          rejected or accepted as the in-process checks say (else wrong); an accepted one is
                          cancelled and must answer, with the modes before it restored (else wrong); at the
-                         end, a goal running at the run's last state must be aborted, one after it rejected
+                         end, pairs of goals sent at once (one per five): at most one runs, every accepted
+                         one is answered; then a goal running at the run's last state must be aborted, one
+                         after it rejected
     external controller  `tether sim --controller external` runs of S3 (tau_max 25 MN m, 20 steps) answered by
                          this script with generated commands (huge, non-finite, for past and far-future
                          steps, then the step's own): the run must end with exit 0 and every state, each
                          applied torque within tau_max (else wrong or loss); one input per run
+    node parameters      set_parameters on each node of the package started alone (capture_event_node,
+                         controller_node, its tuning only with values of other types, dynamics_node,
+                         recorder, foxglove_bridge, player), --count requests each of one to three
+                         parameters, declared or not, with values of every type: taken only if declared, writable, of its type and not
+                         use_sim_time off on a node on /clock, reading back as set or as it was, and no
+                         parameter coming or going (else wrong); each node ends with exit 0 on SIGINT
 
     traceback   a Python traceback in the node's output;   hang   no answer within --timeout
     wrong       an answer other than the in-process check's, or a value not as it must be;   loss   lost data
@@ -50,9 +58,11 @@ from typing import Any
 REPOSITORY_ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPOSITORY_ROOT))
 
-SURFACES = ("runtime parameters", "service", "action", "external controller")
+SURFACES = ("runtime parameters", "service", "action", "external controller", "node parameters")
 COLUMNS = ("clean", "traceback", "hang", "wrong", "loss")
 EXAMPLES_SHOWN = 3
+PAIR_EVERY = 5
+"""The action surface sends one pair of goals at once per this many single goals."""
 SCENARIOS = REPOSITORY_ROOT / "scenarios"
 TAU_MAX = 25.0e6
 CLOCK_S = 22
@@ -172,6 +182,15 @@ class StateSource:
             timeout_s,
         )
 
+    def first_problem(self, timeout_s: float) -> str:
+        """'' once the first state is answered, else what is missing (with the node's matches, for a hang)."""
+        if self.answered(timeout_s):
+            return ""
+        return (
+            f"no command for the first state ({self.publisher.get_subscription_count()} readers of our states, "
+            f"{self.subscription.get_publisher_count()} writers of commands)"
+        )
+
     def answered(self, timeout_s: float, last: bool = False) -> bool:
         """Publish the next state (``last``: the run's last); True once its command came (the last has none)."""
         from tether_ros import cdr, topics
@@ -211,8 +230,9 @@ def fuzz_parameters(node: Any, directory: Path, count: int, rng: random.Random, 
     try:
         client = AsyncParameterClient(node, "controller_node")
         states = StateSource(node, scenario_path)
-        if not client.wait_for_services(timeout_sec=timeout_s * 3) or not states.answered(timeout_s * 3):
-            tally.add(process.failure() or "hang", f"controller_node never answered: {process.output()[-200:]}")
+        problem = "no parameter services" if not client.wait_for_services(timeout_sec=timeout_s * 3) else ""
+        if problem := problem or states.first_problem(timeout_s * 3):
+            tally.add(process.failure() or "hang", f"controller_node: {problem}: {process.output()[-200:]}")
             return tally
         names = list(SETTERS)
         for _ in range(count):
@@ -332,6 +352,59 @@ def fuzz_service(node: Any, directory: Path, count: int, rng: random.Random, tim
     return tally
 
 
+def _spin_goal(rng: random.Random, goal_type: Any) -> Any:
+    tolerance = float(rng.choice((0.0, 0.0, 1e-5, 1.0, -1.0, math.nan, math.inf)))
+    target = float(rng.choice((*HOSTILE, 500.0)))
+    return goal_type(target_kind=rng.choice((0, 1, 1, 2)), target=target, tolerance=tolerance)
+
+
+def _goal_pair(node: Any, spin_to: Any, parameters: Any, states: StateSource, pair: list[Any], model: Any,
+               scenario: Any, tally: Tally, process: NodeProcess, timeout_s: float) -> bool:  # fmt: skip
+    """Two goals sent at once (two operators): each refused by the in-process checks is rejected, at most one
+    runs, and every accepted one is answered, the modes restored after the cancel of the one that ran (else
+    wrong or hang). False once the node no longer answers."""
+    from action_msgs.msg import GoalStatus
+    from rclpy.parameter import parameter_value_to_python
+
+    from tether_ros.nodes.controller_node import SPIN_TO_TARGETS
+    from tether_ros.nodes.controller_tuning import apply, spin_goal_changes, spin_goal_problem, tuned
+
+    what = " and ".join(f"kind {g.target_kind} target {g.target:g} tolerance {g.tolerance:g}" for g in pair)
+    what = f"{what}, at once"
+    handles = [_answer(node, future, timeout_s) for future in [spin_to.send_goal_async(goal) for goal in pair]]
+    if any(handle is None for handle in handles):
+        tally.add(process.failure() or "hang", f"{what}: no goal response")
+        return False
+    allowed = [not spin_goal_problem(model, scenario, SPIN_TO_TARGETS, g.target_kind, g.target, g.tolerance)
+               for g in pair]  # fmt: skip
+    accepted = [(goal, handle) for goal, handle in zip(pair, handles, strict=True) if handle.accepted]
+    states.answered(timeout_s)
+    for _, handle in accepted:
+        _answer(node, handle.cancel_goal_async(), timeout_s)
+    results = [_answer(node, handle.get_result_async(), timeout_s) for _, handle in accepted]
+    modes = _answer(node, parameters.get_parameters(["modes"]), timeout_s)
+    if any(result is None for result in results) or modes is None:
+        tally.add(process.failure() or "hang", f"{what}: an accepted goal never answered")
+        return False
+    statuses = [result.status for result in results]
+    ran = [(goal, status) for (goal, _), status in zip(accepted, statuses, strict=True)
+           if status != GoalStatus.STATUS_ABORTED]  # fmt: skip
+    restored = list(parameter_value_to_python(modes.values[0]))
+    if any(handle.accepted and not ok for handle, ok in zip(handles, allowed, strict=True)):
+        tally.add("wrong", f"{what}: accepted {[h.accepted for h in handles]}, the in-process checks say {allowed}")
+    elif len(ran) > 1 or any(s not in (GoalStatus.STATUS_CANCELED, GoalStatus.STATUS_SUCCEEDED) for _, s in ran):
+        tally.add("wrong", f"{what}: statuses {statuses} after the cancels (at most one may run)")
+    elif not any(s == GoalStatus.STATUS_SUCCEEDED for _, s in ran) and restored != list(model.modes):
+        tally.add("wrong", f"{what}: modes {restored} after the cancels, {list(model.modes)} before")
+    else:
+        tally.add("clean")
+    for goal, status in ran:
+        if status == GoalStatus.STATUS_SUCCEEDED:  # the loop holds the target: the model too
+            changes = spin_goal_changes(model, SPIN_TO_TARGETS[goal.target_kind], goal.target)
+            apply(model, tuned(model, changes, scenario))
+    return True
+
+
 def _end_run(node: Any, spin_to: Any, states: StateSource, goal: Any, tally: Tally, process: NodeProcess,
              timeout_s: float) -> bool:  # fmt: skip
     """Publish the run's last state while ``goal`` runs: True once the node has taken it (the goal aborted, as
@@ -376,15 +449,18 @@ def fuzz_action(node: Any, directory: Path, count: int, rng: random.Random, time
         spin_to = ActionClient(node, SpinTo, "/controller_node/spin_to")
         parameters = AsyncParameterClient(node, "controller_node")
         states = StateSource(node, scenario_path)
-        if not spin_to.wait_for_server(timeout_sec=timeout_s * 3) or not states.answered(timeout_s * 3):
-            tally.add(process.failure() or "hang", f"controller_node never answered: {process.output()[-200:]}")
+        problem = "no action server" if not spin_to.wait_for_server(timeout_sec=timeout_s * 3) else ""
+        if problem := problem or states.first_problem(timeout_s * 3):
+            tally.add(process.failure() or "hang", f"controller_node: {problem}: {process.output()[-200:]}")
             return tally
         for index in range(count + 1):
             last = index == count  # the last goal comes after the run's last state
-            tolerance = float(rng.choice((0.0, 0.0, 1e-5, 1.0, -1.0, math.nan, math.inf)))
-            target = float(rng.choice((*HOSTILE, 500.0)))
-            goal = SpinTo.Goal(target_kind=rng.choice((0, 1, 1, 2)), target=target, tolerance=tolerance)
+            goal = _spin_goal(rng, SpinTo.Goal)
             if last:
+                pairs = ([_spin_goal(rng, SpinTo.Goal) for _ in range(2)] for _ in range(max(1, count // PAIR_EVERY)))
+                if not all(_goal_pair(node, spin_to, parameters, states, pair, model, scenario, tally, process,
+                                      timeout_s) for pair in pairs):  # fmt: skip
+                    break
                 goal = SpinTo.Goal(target_kind=0, target=0.0013, tolerance=1e-5)
                 if not _end_run(node, spin_to, states, goal, tally, process, timeout_s):
                     break
@@ -484,6 +560,100 @@ def fuzz_external(node: Any, directory: Path, runs: int, rng: random.Random, tim
     return tally
 
 
+def _parameter_targets(directory: Path) -> list[tuple[str, bool, list[str]]]:
+    """(node, on simulation time, its parameters): every node of the package, started alone, waiting (the
+    player for a reader of /tether/state that never comes)."""
+    from tests.ros.sim_runs import short_scenario
+
+    bag = directory / "played"
+    scenario = short_scenario(directory)
+    command = [sys.executable, "-m", "tether_ros.cli.main", "sim", str(scenario), "--headless", "-q", "-o", str(bag)]
+    subprocess.run(command, cwd=REPOSITORY_ROOT, check=True, capture_output=True)
+    s3, s6 = SCENARIOS / "s3_motorised_circular.yaml", SCENARIOS / "s6_loss_circular_50.yaml"
+    return [
+        ("capture_event_node", True, [f"scenario:={s3}"]),
+        ("controller_node", True, [f"scenario:={s6}", "command_subscribers:=0"]),
+        ("dynamics_node", True, [f"scenario:={s3}", "startup_timeout:=0.0"]),
+        ("recorder", False, [f"output:={directory / 'recorded'}"]),
+        ("foxglove_bridge", False, ["port:=0"]),
+        ("player", False, [f"bag:={bag}", "wait_for_topics:=[/tether/state]", "wait_timeout_s:=0.0"]),
+    ]
+
+
+def fuzz_node_parameters(node: Any, directory: Path, count: int, rng: random.Random, timeout_s: float) -> Tally:
+    from rclpy.parameter import Parameter, parameter_value_to_python
+    from rclpy.parameter_client import AsyncParameterClient
+
+    from tether_ros.nodes.controller_tuning import SETTERS
+    from tether_ros.runner.processes import executable
+
+    from tests.fuzz.node_parameters import Declared, request, same, taken
+
+    tally = Tally("node parameters")
+    for name, simulation_time, parameters in _parameter_targets(directory):
+        arguments = [arg for parameter in parameters for arg in ("-p", parameter)]
+        process = NodeProcess([str(executable(name)), "--ros-args", *arguments], directory / f"{name}.log")
+        try:
+            client = AsyncParameterClient(node, name)
+            listed: Any = client.wait_for_services(timeout_sec=timeout_s * 3) and _answer(
+                node, client.list_parameters(), timeout_s
+            )
+            described = listed and _answer(node, client.describe_parameters(listed.result.names), timeout_s)
+            if not described:
+                tally.add(process.failure() or "hang", f"{name}: no parameter services: {process.output()[-200:]}")
+                continue
+            listed_names = list(listed.result.names)
+            # One unset parameter (a string array declared without a value) empties a get_parameters answer.
+            names = [
+                n for n in listed_names if (got := _answer(node, client.get_parameters([n]), timeout_s)) and got.values
+            ]
+            declared = [Declared(d.name, d.type, d.read_only) for d in described.descriptors]
+            by_name = {parameter.name: parameter for parameter in declared}
+            other_types = frozenset(SETTERS) if name == "controller_node" else frozenset()  # their own surface
+            for _ in range(count):
+                changes = request(rng, declared, other_types)
+                what = f"{name}: " + ", ".join(change.text() for change in changes)
+                expected = [taken(change, by_name, simulation_time) for change in changes]
+                if name == "controller_node":  # its set_parameters takes a request whole
+                    expected = [all(expected)] * len(expected)
+                before = _answer(node, client.get_parameters(names), timeout_s)
+                sent = [Parameter(change.name, Parameter.Type(change.type), change.value) for change in changes]
+                response = _answer(node, client.set_parameters(sent), timeout_s)
+                after = _answer(node, client.get_parameters(names), timeout_s)
+                relisted = _answer(node, client.list_parameters(), timeout_s)
+                if None in (before, response, after, relisted):
+                    tally.add(process.failure() or "hang", what)
+                    break
+                old = dict(zip(names, (parameter_value_to_python(v) for v in before.values), strict=True))
+                new = dict(zip(names, (parameter_value_to_python(v) for v in after.values), strict=True))
+                results = [result.successful for result in response.results]
+                changed = sorted(set(relisted.result.names) ^ set(listed_names))
+                if results != expected:
+                    reasons = [result.reason[:60] for result in response.results]
+                    tally.add("wrong", f"{what}: taken {results} ({reasons}), must be {expected}")
+                elif changed:
+                    tally.add("wrong", f"{what}: the parameters {changed} came or went")
+                    listed_names = list(relisted.result.names)
+                elif any(
+                    not same(new[change.name], change.value if ok else old[change.name])
+                    for change, ok in zip(changes, results, strict=True)
+                    if change.name in new
+                ):
+                    tally.add("wrong", f"{what}: the values read back are {[new.get(c.name) for c in changes]}")
+                elif process.failure():
+                    tally.add(process.failure(), f"{what}: {process.output()[-300:]}")
+                    break
+                else:
+                    tally.add("clean")
+        finally:
+            process.stop()
+        if process.failure() == "traceback":
+            tally.add("traceback", f"{name}: {process.output()[-300:]}")
+        elif process.process.returncode != 0:
+            tally.add("loss", f"{name}: exit {process.process.returncode} on SIGINT: {process.output()[-200:]}")
+    return tally
+
+
 @contextmanager
 def _ros_domain() -> Iterator[None]:
     """A ROS domain of the campaign's own (reserved as the tests reserve theirs), localhost discovery."""
@@ -519,8 +689,10 @@ def main(argv: list[str] | None = None) -> int:
                         tallies.append(fuzz_service(node, Path(name), args.count, rng, args.timeout))
                     elif surface == "action":
                         tallies.append(fuzz_action(node, Path(name), args.count, rng, args.timeout))
-                    else:
+                    elif surface == "external controller":
                         tallies.append(fuzz_external(node, Path(name), args.runs, rng, args.timeout))
+                    else:
+                        tallies.append(fuzz_node_parameters(node, Path(name), args.count, rng, args.timeout))
                 finally:
                     node.destroy_node()
                 print(tallies[-1].line(), flush=True)
