@@ -7,7 +7,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+from tether_ros.core.physics.cut_rules import continuous_cuts
+
 if TYPE_CHECKING:
+    from tether_ros.core.physics.cut_rules import CutRule
     from tether_ros.core.physics.model import Configuration
     from tether_ros.core.records.start import StartingMotion
     from tether_ros.core.run.bursts import ShapeBurst
@@ -65,6 +68,10 @@ class ModelSpec:
     ``shape_burst``
         ``shape_burst(section)``: the burst of shapes the outbox publishes around events
         (:class:`~tether_ros.core.run.bursts.ShapeBurst`), or None (no shape, or no burst).
+    ``cut_rule``
+        ``cut_rule(section)``: how the model's ``sever`` moves a sub-span's tip, and which events it then refuses
+        at that end (:class:`~tether_ros.core.physics.cut_rules.CutRule`), as the load-time replay of the
+        scenario's events applies it; the rigid model's by default (the line cut where ``at`` says).
     """
 
     name: str
@@ -75,3 +82,4 @@ class ModelSpec:
     topics: tuple[str, ...] = ()
     step_wall_bound_s: float = STEP_WALL_BOUND_S
     shape_burst: Callable[[Any], ShapeBurst | None] = field(default=no_shape_burst)
+    cut_rule: Callable[[Any], CutRule] = field(default=continuous_cuts)

@@ -181,8 +181,8 @@ def test_a_cut_of_an_end_already_cut_at_its_root_is_refused_at_load_naming_the_l
     with pytest.raises(ScenarioError) as refused:
         build_run(load_scenario_text(text, "f8.yaml"), "f8.yaml")
     assert str(refused.value) == (
-        "f8.yaml: events[again]: at t = 2.0 s: nothing lies beyond the cut of end 1's sub-span (its sub-span and "
-        "body left with 'first')"
+        "f8.yaml: events[again]: at t = 2.0 s: end 1's sub-span was cut at its root: no tether is left at end 1 "
+        "(its sub-span and body left with 'first')"
     )
     text = f8_with([sever_event("first", 1, 0.0, 1.0), sever_event("last", 2, 0.0, 2.0)])
     with pytest.raises(ScenarioError, match=r"events\[last\]: .*no tether"):
@@ -205,3 +205,73 @@ def test_a_lumped_cut_is_triggered_like_any_event_where_the_plant_s_alignment_tr
     assert body.release_time == event.time
     assert scenario.status is RunStatus.COMPLETED
     assert lumped(scenario.plant).chain.broken == (lumped(plant).chain.facility_index + 1,)  # 3 segments: the 2nd
+
+
+ROOT_SEGMENT_AT = 0.05
+"""Below 1/10: f8's cut there breaks end 1's root segment, all of its sub-span."""
+BEYOND_ROOT_AT = 0.15
+"""In end 1's 2nd segment of 10: one segment is left at end 1."""
+LATER_AT_END_1 = {
+    "sever": {"kind": "sever", "at": 0.5},
+    "release": {"kind": "release", "fraction": 1.0},
+    "capture": {"kind": "capture", "mass": 100.0, "velocity": {"mode": "ideal"}},
+}
+
+
+def later_event(kind: str, time: float) -> dict[str, Any]:
+    return {"id": "later", "end": 1, "trigger": "time", "time": time, **LATER_AT_END_1[kind]}
+
+
+@pytest.mark.parametrize("kind", sorted(LATER_AT_END_1))
+def test_an_event_at_an_end_whose_root_segment_a_cut_broke_is_refused_at_load_naming_it_with_exit_2(
+    kind: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The lumped model breaks the segment the cut falls in (at < 1/n: the root's), so no line is left at end 1:
+    the run would refuse the later event when it came (exit 1, after a second of run); the load says so first."""
+    from tether_ros.cli.main import main
+
+    path = tmp_path / "f8.yaml"
+    path.write_text(f8_with([sever_event("first", 1, ROOT_SEGMENT_AT, 1.0), later_event(kind, 2.0)]), "utf-8")
+    bag = tmp_path / "bag"
+    status = main(["sim", str(path), "--headless", "--quiet", "-o", str(bag)])
+    err = capsys.readouterr().err
+    assert status == 2, err
+    what = "sub-span and body" if kind == "sever" else "body"
+    assert (
+        f"{path}: events[later]: at t = 2.0 s: end 1's sub-span was cut at its root: no tether is left at end 1 "
+        f"(its {what} left with 'first')"
+    ) in err
+    assert "Traceback" not in err
+    assert not bag.exists()
+
+
+def test_cuts_of_both_root_segments_in_one_group_are_refused_at_load_whatever_its_trigger() -> None:
+    group = [
+        {**sever_event(f"root_{end}", end, at, 1.0), "group": "both", "trigger": "end1_up"}
+        for end, at in ((1, ROOT_SEGMENT_AT), (2, 0.0))
+    ]
+    with pytest.raises(ScenarioError, match=r"f8\.yaml: events\[root_2\]: group 'both': the cuts leave no tether"):
+        load_scenario_text(f8_with(group), "f8.yaml")
+
+
+def test_a_second_cut_of_the_one_segment_a_cut_left_is_a_root_cut_so_the_capture_after_it_is_refused_at_load() -> None:
+    """After a cut at 0.15 one segment of end 1's ten is left: any ``at`` of what is left breaks it."""
+    events = [
+        sever_event("first", 1, BEYOND_ROOT_AT, 1.0),
+        sever_event("second", 1, 0.9, 2.0),
+        later_event("capture", 3.0),
+    ]
+    with pytest.raises(ScenarioError, match=r"events\[later\]: at t = 3\.0 s: end 1's sub-span was cut at its root"):
+        load_scenario_text(f8_with(events), "f8.yaml")
+
+
+def test_a_cut_beyond_the_root_segment_then_a_capture_and_a_release_at_that_end_run_to_the_end(tmp_path: Path) -> None:
+    from tether_ros.runner.headless import run_headless
+
+    events = [sever_event("first", 1, BEYOND_ROOT_AT, 1.0), later_event("capture", 2.0),
+              {**later_event("release", 3.0), "id": "release"}]  # fmt: skip
+    document = yaml.safe_load(f8_with(events))
+    document["duration"] = 4.0
+    summary = run_headless(load_scenario_text(yaml.safe_dump(document), "f8.yaml"), tmp_path / "bag")
+    assert summary.status is RunStatus.COMPLETED
+    assert summary.events == len(events)

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 from tether_ros.core.errors import EventRefusedError
 from tether_ros.core.lumped.chain import Chain, Cut
 from tether_ros.core.lumped.clamp import clamp
+from tether_ros.core.lumped.cut_rule import check_joined, cut_segment
 from tether_ros.core.lumped.forces import segments
 from tether_ros.core.lumped.kinematics import chord
 from tether_ros.core.lumped.layout import LumpedState
@@ -36,17 +37,15 @@ if TYPE_CHECKING:
 
 def check_end_joined(chain: Chain, end: int) -> None:
     """Refuse an event at an end whose sub-span was cut at its root: no tether is left there."""
-    if chain.tip_indices[end] == chain.facility_index:
-        raise EventRefusedError("end", f"end {end}'s sub-span was cut at its root: no tether is left at end {end}")
+    check_joined(end, abs(chain.tip_indices[end] - chain.facility_index))
 
 
 def severed_segment(chain: Chain, sever: Sever) -> int:
     """The segment (in point order) ``sever`` breaks: the ``floor(at n)``-th from the root of the ``n`` segments
-    of its end's sub-span still joined to the facility."""
+    of its end's sub-span still joined to the facility (:func:`~tether_ros.core.lumped.cut_rule.cut_segment`)."""
     check_end_joined(chain, sever.end)
     facility = chain.facility_index
-    count = abs(chain.tip_indices[sever.end] - facility)
-    along = min(math.floor(sever.at * count), count - 1)
+    along = cut_segment(sever.at, abs(chain.tip_indices[sever.end] - facility))
     return facility + along if sever.end == 1 else facility - 1 - along
 
 

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
+from tether_ros.core.lumped.cut_rule import lumped_cuts
 from tether_ros.core.lumped.settings import LumpedSettings
 from tether_ros.core.run.bursts import ShapeBurst
 from tether_ros.core.scenario.bounds import (
@@ -140,6 +141,7 @@ LUMPED = ModelSpec(
     integrator=LUMPED_INTEGRATOR_DEFAULT,
     topics=(SHAPE_TOPIC,),
     shape_burst=shape_burst,
+    cut_rule=lumped_cuts,
 )
 
 

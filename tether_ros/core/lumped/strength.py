@@ -10,12 +10,12 @@ sub-span), reported with the run's id for a break (``core/run/breaking.py``).
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from tether_ros.core.lumped.chain import Chain
+from tether_ros.core.lumped.cut_rule import cut_segment
 from tether_ros.core.lumped.layout import LumpedState
 from tether_ros.core.physics.event_specs import Sever
 from tether_ros.core.records.arrays import FloatArray
@@ -46,11 +46,11 @@ def weakest(plant: LumpedPlant, state: LumpedState) -> tuple[int, float]:
 
 def break_at(chain: Chain, segment: int) -> Sever:
     """The cut that breaks ``segment``: its end, and ``at`` its middle along what is left of that sub-span (the
-    ``floor(at n)``-th of its ``n`` segments, :func:`~tether_ros.core.lumped.sever.severed_segment`)."""
+    ``floor(at n)``-th of its ``n`` segments, :func:`~tether_ros.core.lumped.cut_rule.cut_segment`)."""
     facility = chain.facility_index
     end = 1 if segment >= facility else 2
     count = abs(chain.tip_indices[end] - facility)
     along = segment - facility if end == 1 else facility - 1 - segment
     at = (along + 0.5) / count
-    assert math.floor(at * count) == along  # a half-integer over count: far from the floor's steps
+    assert cut_segment(at, count) == along  # a half-integer over count: far from the floor's steps
     return Sever(end, at)

@@ -5,12 +5,14 @@ an end with no payload, a capture onto a held payload without ``add_mass``, a gr
 end, a cut with nothing beyond it or leaving no tether, a cut of a tether the facility slides along): the run
 then ends ``event_refused`` (exit 1) after everything before it has run. Where the schedule fixes the order,
 the same rules (:mod:`tether_ros.core.physics.event_specs`) are applied here to the masses and the
-sub-spans' tips alone, with the rigid cut's arithmetic (the facility stays where it starts on the tether: a
-cut needs no axial drive), so such a scenario is refused at load (exit 2) naming the event:
+sub-spans' tips alone, with the model's own rule for cuts (its ``cut_rule``,
+:mod:`tether_ros.core.physics.cut_rules`: the rigid line is cut where ``at`` says, the lumped one at the segment
+the cut falls in; the facility stays where it starts on the tether: a cut needs no axial drive), so such a
+scenario is refused at load (exit 2) naming the event:
 
 - every sever that can come (its ``time`` within the run): not with the axial drive;
-- within every group, whatever its trigger: its events act on distinct ends; cuts of both roots leave no
-  tether, whatever came before;
+- within every group, whatever its trigger: its events act on distinct ends; cuts of both roots (by the
+  model's rule, whatever came before) leave no tether;
 - the time-triggered groups in the order the run applies them (by time on the steps' nanosecond grid, then
   by first appearance, as :class:`~tether_ros.core.run.loop.Run` does), up to the first instant a root-triggered
   group (perigee, alignment) could fire, which is after its ``time``; those that come after the run's end
@@ -25,6 +27,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from tether_ros.core.errors import EventRefusedError
+from tether_ros.core.physics.cut_rules import CutRule
 from tether_ros.core.physics.event_specs import (
     PayloadEvent,
     Sever,
@@ -45,12 +48,14 @@ def check_event_order(
     events: Sequence[Event],
     duration: float,
     axial_drive: bool,
+    cuts: CutRule,
 ) -> None:
     """Refuse (:class:`KeyedValueError` naming the event) what the schedule makes impossible, as above.
 
     ``bodies`` are the end bodies at the start (end 1, end 2), ``tips`` the material coordinates of the ends of
     their sub-spans (``half_length``, ``-half_length``) and ``z`` the facility's, in m (it stays there: a cut
-    needs no axial drive); ``duration`` the run's, in s; ``axial_drive`` the scenario's.
+    needs no axial drive); ``duration`` the run's, in s; ``axial_drive`` the scenario's; ``cuts`` the tether
+    model's rule for cuts.
     """
     groups: dict[str, list[Event]] = {}
     for event in events:
@@ -58,7 +63,7 @@ def check_event_order(
         if isinstance(event.core(), Sever) and event.time <= duration:
             _refused_as(event, "", check_held_facility, axial_drive)
     for name, members in groups.items():
-        _check_group(name, members)
+        _check_group(name, members, cuts)
     earliest_root = min(
         (members[0].time + ARMING_DELAY_S for members in groups.values() if members[0].trigger != "time"),
         default=math.inf,
@@ -68,7 +73,7 @@ def check_event_order(
         for order, members in enumerate(groups.values())
         if members[0].trigger == "time"
     ]
-    replay = _Replay({1: bodies[0], 2: bodies[1]}, {1: tips[0], 2: tips[1]}, z)
+    replay = _Replay(cuts, {1: bodies[0], 2: bodies[1]}, {1: tips[0], 2: tips[1]}, z)
     for time, _, members in sorted(timed, key=lambda item: (item[0], item[1])):
         if not (time < earliest_root and time <= duration):
             break
@@ -79,10 +84,11 @@ def check_event_order(
 class _Replay:
     """The end bodies and sub-spans' tips as the timed events leave them, and the cut that took each end's body.
 
-    The same arithmetic as the rigid cut's (:func:`~tether_ros.core.rigid.sever.apply_severs`), so a cut it
-    takes the run takes too, to the last bit.
+    The tips move by the model's rule (``rule``: the rigid cut's own arithmetic, so that a cut it takes the run
+    takes too, to the last bit; the lumped cut's whole segments).
     """
 
+    rule: CutRule
     held: dict[int, EndBody]
     tips: dict[int, float]
     z: float
@@ -94,8 +100,9 @@ class _Replay:
             core = event.core()
             end = core.end
             try:
+                self.rule.check_joined(end, self.z, self.tips[end])
                 if isinstance(core, Sever):
-                    self.tips[end] = core.cut_coordinate(self.z, self.tips[end], self.held[end])
+                    self.tips[end] = self.rule.cut_coordinate(core, self.z, self.tips[end], self.held[end])
                 self.held[end] = core.body_after(self.held[end])
             except EventRefusedError as error:
                 raise KeyedValueError(event_key(event.id), f"at t = {event.time} s: {self._why(error, core)}") from None
@@ -120,7 +127,7 @@ def _refused_as(event: Event, prefix: str, rule: Callable[..., None], *arguments
         raise KeyedValueError(event_key(event.id), f"{prefix}{error.reason}") from None
 
 
-def _check_group(name: str, members: Sequence[Event]) -> None:
+def _check_group(name: str, members: Sequence[Event], rule: CutRule) -> None:
     try:
         check_distinct_ends([event.end for event in members])
     except EventRefusedError as error:
@@ -128,6 +135,6 @@ def _check_group(name: str, members: Sequence[Event]) -> None:
         again = next(event for index, event in enumerate(members) if event.end in ends[:index])
         raise KeyedValueError(event_key(again.id), f"group {name!r}: {error.reason}") from None
     cuts = {core.end: core for core in (event.core() for event in members) if isinstance(core, Sever)}
-    if len(cuts) == 2 and all(cut.at == 0.0 for cut in cuts.values()):
+    if len(cuts) == 2 and all(rule.cuts_root(cut) for cut in cuts.values()):
         # Whatever the sub-spans were before, cuts of both roots leave the tether [z, z]: none of it.
         _refused_as(members[-1], f"group {name!r}: ", check_tether_left, 0.0, 0.0)

@@ -163,7 +163,8 @@ class Scenario(Section):
         z = coordinates.z if coordinates is not None else 0.0  # the com_orbit form starts at the middle
         tips = (self.tether.half_length, -self.tether.half_length)
         bodies = (self.ends.end1.core(), self.ends.end2.core())
-        check_event_order(bodies, tips, z, self.events, self.duration, self.axial_drive)
+        cuts = registry.MODELS[self.tether.model].cut_rule(self.tether)
+        check_event_order(bodies, tips, z, self.events, self.duration, self.axial_drive, cuts)
         return self
 
     def _check_rates(self) -> None:
