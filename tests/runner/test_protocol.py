@@ -77,3 +77,18 @@ def test_a_node_process_started_with_a_niceness_runs_at_it_and_one_without_at_th
     finally:
         for process in processes:
             process.stop()
+
+
+def test_every_way_a_run_ends_early_has_its_own_exit_status_diagnostic_check_and_words_in_the_bag_summary() -> None:
+    from tether_ros.analysis.recorded import EARLY_END_WORDS
+    from tether_ros.core.run.loop import EARLY_END_CHECKS, RunStatus
+    from tether_ros.nodes.dynamics_node import EARLY_END_EXITS
+    from tether_ros.runner.protocol import EARLY_END_STATUSES
+
+    early = set(RunStatus) - {RunStatus.RUNNING, RunStatus.COMPLETED}
+    assert set(EARLY_END_EXITS) == early
+    assert sorted(EARLY_END_EXITS.values()) == sorted(EARLY_END_STATUSES)  # one exit status each
+    assert len(set(EARLY_END_STATUSES)) == len(early)
+    assert set(EARLY_END_CHECKS) == early
+    assert len(set(EARLY_END_CHECKS.values())) == len(early)
+    assert set(EARLY_END_WORDS) == {status.value for status in early}

@@ -33,7 +33,12 @@ def _number(scenario: RecordedScenario, key: str) -> float | None:
     return float(value) if isinstance(value, int | float) else None
 
 
-EARLY_END_WORDS = {"end_stop": "end stop", "event_refused": "event refused", "integration_failed": "integration failed"}
+EARLY_END_WORDS = {
+    "end_stop": "end stop",
+    "event_refused": "event refused",
+    "integration_failed": "integration failed",
+    "tether_broken": "the tether broke: none of it is left",
+}
 """The early ends a run reports itself (:class:`~tether_ros.core.run.loop.RunStatus`), in words."""
 INTERRUPTED = "interrupted"
 """The headless runner's status of a run a signal stopped (``tether_ros.runner.headless.INTERRUPTED_STATUS``)."""

@@ -74,6 +74,7 @@ from tether_ros.runner.protocol import (
     EXIT_FOREIGN,
     EXIT_INTEGRATION_FAILED,
     EXIT_OK,
+    EXIT_TETHER_BROKEN,
     EXIT_TIMED_OUT,
     PROGRESS_PREFIX,
     parse_subscriber_entries,
@@ -95,6 +96,7 @@ EARLY_END_EXITS = {
     RunStatus.END_STOP: EXIT_END_STOP,
     RunStatus.EVENT_REFUSED: EXIT_EVENT_REFUSED,
     RunStatus.INTEGRATION_FAILED: EXIT_INTEGRATION_FAILED,
+    RunStatus.TETHER_BROKEN: EXIT_TETHER_BROKEN,
 }
 
 PARAMETERS = (

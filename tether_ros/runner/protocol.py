@@ -25,9 +25,11 @@ EXIT_EVENT_REFUSED = 6
 """An event could not be applied when its trigger came: the run ended early, as the core requires."""
 EXIT_INTEGRATION_FAILED = 7
 """The solver gave up or ran out of ``integrator.max_steps`` in a control step: the run ended early there."""
+EXIT_TETHER_BROKEN = 8
+"""The line broke at its strength where no tether is left: the run ended early there, as the model requires."""
 EXIT_INTERRUPTED = 130
 """A signal (Ctrl-C, SIGTERM) stopped the run; ``tether sim``'s status, as a shell's 128 + SIGINT."""
-EARLY_END_STATUSES = (EXIT_END_STOP, EXIT_EVENT_REFUSED, EXIT_INTEGRATION_FAILED)
+EARLY_END_STATUSES = (EXIT_END_STOP, EXIT_EVENT_REFUSED, EXIT_INTEGRATION_FAILED, EXIT_TETHER_BROKEN)
 """Statuses of a run the model itself ended early (not a failure of the software)."""
 
 DEFAULT_WAIT_TIMEOUT_S = 60.0

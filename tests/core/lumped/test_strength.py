@@ -24,7 +24,7 @@ from tether_ros.core.records.controls import Controls
 from tether_ros.core.run.breaking import STRENGTH_BREAK_ID
 from tether_ros.core.run.build import build_run
 from tether_ros.core.run.integrator import StepStatus, advance
-from tether_ros.core.run.loop import Run, RunStatus
+from tether_ros.core.run.loop import Run, RunStatus, stop_description
 from tether_ros.core.scenario.schema import ScenarioError, load_scenario_text
 from tether_ros.nodes import health
 from tether_ros.runner.headless import run_headless
@@ -108,3 +108,54 @@ def test_a_line_without_a_strength_cannot_break_at_it_and_a_strength_needs_break
     tether = load_scenario_text(yaml.safe_dump(document), "weak.yaml").tether
     assert isinstance(tether, LumpedTether)
     assert tether.settings().breaking_stress == STRENGTH_PA
+
+
+def both_catches(tmp_path: Path) -> Path:
+    """F6 as shipped (both payloads caught at once) on a line that breaks at its taper's strength."""
+    document = yaml.safe_load(F6.read_text(encoding="utf-8"))
+    document["tether"]["break_at_strength"] = True
+    path = tmp_path / "f6_both.yaml"
+    path.write_text(yaml.safe_dump(document), encoding="utf-8")
+    return path
+
+
+def test_a_break_that_leaves_no_tether_ends_the_run_as_a_broken_tether_not_a_refused_event(tmp_path: Path) -> None:
+    """Both captures shock both roots past the strength within 60 us: the second break would leave the facility
+    with no tether, which the model does not integrate; the run ends there, saying the line broke, and no event
+    of the scenario's is called refused."""
+    run = Run(build_run(load_scenario_text(both_catches(tmp_path).read_text(encoding="utf-8"), "f6.yaml"), "f6.yaml"))
+    reports = []
+    while run.status is RunStatus.RUNNING:
+        reports.append(run.advance(Controls()))
+    assert run.status is RunStatus.TETHER_BROKEN
+    applied = [event for report in reports for event in report.events]
+    assert [(event.kind, event.id) for event in applied] == [
+        (EventKind.CAPTURE, "catch"),
+        (EventKind.SEVER, STRENGTH_BREAK_ID),
+    ]
+    assert not any(report.refusals for report in reports)  # no event of the scenario's was refused
+    assert run.refusal is not None
+    assert run.refusal.id == f"{STRENGTH_BREAK_ID}_2"
+    assert 0.0 < run.refusal.time - applied[-1].time < 60e-6
+    assert run.state.time == run.refusal.time  # the run ends at the instant of the break
+    reason = stop_description(run)
+    assert reason.startswith(f"the line broke at its strength at t = {run.refusal.time:,.6f} s ")
+    assert "no tether left" in reason
+    assert "refused" not in reason
+
+
+def test_tether_sim_and_the_bag_summary_say_the_tether_broke_with_none_of_it_left(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from tether_ros.cli.main import main
+
+    bag = tmp_path / "bag"
+    status = main(["sim", str(both_catches(tmp_path)), "--headless", "--quiet", "-o", str(bag)])
+    err = capsys.readouterr().err
+    assert status == 1, err  # ended early, as at an end stop
+    assert "tether sim: the run ended early: the line broke at its strength at t = 1.05" in err
+    assert "refused" not in err
+    text = summarise(bag)
+    assert "ENDED EARLY (the tether broke: none of it is left): the run stopped itself" in text
+    assert "the run reported: the line broke at its strength" in text
+    assert "the line broke at its strength: end 1's segment 1 of 10 from the root" in text  # the first break

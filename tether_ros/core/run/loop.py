@@ -70,12 +70,16 @@ class RunStatus(StrEnum):
     INTEGRATION_FAILED = "integration_failed"
     """The solver gave up, or took more than ``integrator.max_steps`` steps in one control step: the run
     ends at the last state it accepted."""
+    TETHER_BROKEN = "tether_broken"
+    """The line broke at its strength where no tether is left (its second root): the facility flies on alone,
+    which the model does not integrate, so the run ends at that instant, the break not applied."""
 
 
 EARLY_END_CHECKS = {
     RunStatus.END_STOP: "end_stop",
     RunStatus.EVENT_REFUSED: "event_refused",
     RunStatus.INTEGRATION_FAILED: "integration",
+    RunStatus.TETHER_BROKEN: "tether_broken",
 }
 """The /diagnostics check that reports, as an ERROR with :func:`stop_description`, a run ended early this way
 (the dynamics node publishes it; ``tether bag summary`` reads it back from a DDS bag)."""
@@ -150,7 +154,8 @@ class Run:
     end_stop_side: int = 0
     """+1 (z = +z_max, the end-1 side) or -1 (the end-2 side) once the run ended at an end stop, else 0."""
     refusal: EventRefusal | None = None
-    """The event whose refusal ended the run (status EVENT_REFUSED)."""
+    """The event whose refusal ended the run (status EVENT_REFUSED), or the break at strength the model could
+    not apply, leaving no tether (status TETHER_BROKEN: its id, instant and why)."""
     failure: IntegrationFailedError | None = None
     """What ended the run's integration (status INTEGRATION_FAILED): when, why, and the state there."""
     burst_after: list[float] = field(default_factory=list)
@@ -249,7 +254,9 @@ class Run:
                 self.status = RunStatus.END_STOP
                 self.end_stop_side = result.end_stop
                 break
-            if watch is not None and result.trigger is watch:  # the line broke at its strength
+            broke = watch is not None and result.trigger is watch  # the line broke at its strength
+            if broke:
+                assert watch is not None
                 assert isinstance(self.plant, BreakingPlant)
                 group = EventGroup(break_id(self.breaks), watch, tuple(self.plant.strength_breaks(self.state)))
                 self.breaks += 1
@@ -259,6 +266,10 @@ class Run:
             try:
                 outcome = self.plant.apply(self.state, group.events, group.id)
             except EventRefusedError as error:
+                if broke:  # not the scenario's event, nor a refusal of it: the model's own limit
+                    self.refusal = EventRefusal(group.id, self.state.time, error.reason)
+                    self.status = RunStatus.TETHER_BROKEN
+                    break
                 self.refusal = EventRefusal(group.id, self.state.time, str(error))
                 refusals.append(self.refusal)
                 self.status = RunStatus.EVENT_REFUSED
@@ -314,6 +325,14 @@ def stop_description(run: Run, mode: str = "") -> str:
         return (
             f"event {refusal.id!r} was refused at t = {refusal.time:,.6f} s (during step {run.step}): "
             f"{refusal.reason}; the run stops there, since going on would no longer run the scenario asked for"
+        )
+    if run.status is RunStatus.TETHER_BROKEN and run.refusal is not None:
+        broken = run.refusal
+        return (
+            f"the line broke at its strength at t = {broken.time:,.6f} s (during step {run.step}), "
+            f"{broken.id!r}: {broken.reason}; with no tether left the facility flies on alone, which the model does "
+            f"not integrate: the run ends at that instant, this break not applied (what it would cut off is not "
+            f"among the released bodies)"
         )
     return ""
 
