@@ -22,9 +22,10 @@ Each surface gets generated inputs (seeded) sent to a running node, and each inp
     node parameters      set_parameters on each node of the package started alone (capture_event_node,
                          controller_node, its tuning only with values of other types, dynamics_node,
                          recorder, foxglove_bridge, player), --count requests each of one to three
-                         parameters, declared or not, with values of every type: taken only if declared, writable, of its type and not
-                         use_sim_time off on a node on /clock, reading back as set or as it was, and no
-                         parameter coming or going (else wrong); each node ends with exit 0 on SIGINT
+                         parameters, declared or not, with values of every type: taken only if declared,
+                         writable, of its type and not use_sim_time off on a node on /clock, reading back
+                         as set or as it was, and no parameter coming or going (else wrong); each node
+                         ends with exit 0 on SIGINT (its first request is asked again if not answered)
 
     traceback   a Python traceback in the node's output;   hang   no answer within --timeout
     wrong       an answer other than the in-process check's, or a value not as it must be;   loss   lost data
@@ -63,6 +64,7 @@ COLUMNS = ("clean", "traceback", "hang", "wrong", "loss")
 EXAMPLES_SHOWN = 3
 PAIR_EVERY = 5
 """The action surface sends one pair of goals at once per this many single goals."""
+FIRST_REQUEST_TRIES = 3
 SCENARIOS = REPOSITORY_ROOT / "scenarios"
 TAU_MAX = 25.0e6
 CLOCK_S = 22
@@ -143,6 +145,15 @@ def _wait(node: Any, condition: Callable[[], bool], timeout_s: float) -> bool:
 def _answer(node: Any, future: Any, timeout_s: float) -> Any:
     """The future's result, or None if it did not come in time."""
     return future.result() if _wait(node, future.done, timeout_s) else None
+
+
+def _first_answer(node: Any, call: Callable[[], Any], timeout_s: float) -> Any:
+    """The answer to a node's first request, asked again if it does not come: a server may answer before it
+    has discovered the client's reader, and its DDS drops the response ('client will not receive response')."""
+    for _ in range(FIRST_REQUEST_TRIES):
+        if (answer := _answer(node, call(), timeout_s)) is not None:
+            return answer
+    return None
 
 
 def _same(a: Any, b: Any) -> bool:
@@ -231,6 +242,8 @@ def fuzz_parameters(node: Any, directory: Path, count: int, rng: random.Random, 
         client = AsyncParameterClient(node, "controller_node")
         states = StateSource(node, scenario_path)
         problem = "no parameter services" if not client.wait_for_services(timeout_sec=timeout_s * 3) else ""
+        if not problem and _first_answer(node, lambda: client.get_parameters(list(SETTERS)), timeout_s) is None:
+            problem = "no answer to get_parameters"
         if problem := problem or states.first_problem(timeout_s * 3):
             tally.add(process.failure() or "hang", f"controller_node: {problem}: {process.output()[-200:]}")
             return tally
@@ -298,6 +311,7 @@ def fuzz_service(node: Any, directory: Path, count: int, rng: random.Random, tim
     from tether_msgs.srv import RequestPayloadEvent
 
     from tether_ros import convert, topics
+    from tether_ros.core.enumerations import EVENT_KINDS
     from tether_ros.core.scenario.schema import ScenarioError
     from tether_ros.nodes.rclpy_qos import to_rclpy
 
@@ -313,10 +327,11 @@ def fuzz_service(node: Any, directory: Path, count: int, rng: random.Random, tim
     try:
         client = node.create_client(RequestPayloadEvent, "/capture_event_node/request_event")
         started = time.monotonic()
+        refused = RequestPayloadEvent.Request(request=PayloadEventRequest(id="warm-up", kind=len(EVENT_KINDS)))
         if not client.wait_for_service(timeout_sec=timeout_s * 3) or not _wait(
             node, lambda: node.count_subscribers(topics.CLOCK.name) > 0 and time.monotonic() - started > 1.0,
             timeout_s * 3,
-        ):  # fmt: skip
+        ) or _first_answer(node, lambda: client.call_async(refused), timeout_s) is None:  # fmt: skip
             tally.add(process.failure() or "hang", f"capture_event_node never answered: {process.output()[-200:]}")
             return tally
         for index in range(count):
@@ -450,6 +465,11 @@ def fuzz_action(node: Any, directory: Path, count: int, rng: random.Random, time
         parameters = AsyncParameterClient(node, "controller_node")
         states = StateSource(node, scenario_path)
         problem = "no action server" if not spin_to.wait_for_server(timeout_sec=timeout_s * 3) else ""
+        rejected = SpinTo.Goal(target_kind=len(targets))  # no target kind: rejected, whenever it comes
+        if not problem and _first_answer(node, lambda: spin_to.send_goal_async(rejected), timeout_s) is None:
+            problem = "no answer to a goal"
+        if not problem and _first_answer(node, lambda: parameters.get_parameters(["modes"]), timeout_s) is None:
+            problem = "no answer to get_parameters"
         if problem := problem or states.first_problem(timeout_s * 3):
             tally.add(process.failure() or "hang", f"controller_node: {problem}: {process.output()[-200:]}")
             return tally
@@ -595,8 +615,8 @@ def fuzz_node_parameters(node: Any, directory: Path, count: int, rng: random.Ran
         process = NodeProcess([str(executable(name)), "--ros-args", *arguments], directory / f"{name}.log")
         try:
             client = AsyncParameterClient(node, name)
-            listed: Any = client.wait_for_services(timeout_sec=timeout_s * 3) and _answer(
-                node, client.list_parameters(), timeout_s
+            listed: Any = client.wait_for_services(timeout_sec=timeout_s * 3) and _first_answer(
+                node, client.list_parameters, timeout_s
             )
             described = listed and _answer(node, client.describe_parameters(listed.result.names), timeout_s)
             if not described:
