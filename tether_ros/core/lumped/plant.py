@@ -15,9 +15,9 @@ from functools import cached_property
 from types import ModuleType
 from typing import Any, ClassVar
 
-from tether_ros.core.enumerations import EventKindName
+from tether_ros.core.enumerations import EventKindName, IntegratorMethod
 from tether_ros.core.lumped import energies
-from tether_ros.core.lumped.chain import Chain
+from tether_ros.core.lumped.chain import Chain, Cut
 from tether_ros.core.lumped.events import LUMPED_EVENTS
 from tether_ros.core.lumped.forces import LumpedEquations
 from tether_ros.core.lumped.initial import initial_state
@@ -35,6 +35,7 @@ from tether_ros.core.lumped.outputs import (
 )
 from tether_ros.core.lumped.settings import LumpedKernels, LumpedParameterError, LumpedSettings
 from tether_ros.core.lumped.shape import TetherShapeRecord, tether_shape
+from tether_ros.core.lumped.strength import break_at, overstress, weakest
 from tether_ros.core.physics.event_specs import PayloadEvent, handler_of, kinds_of
 from tether_ros.core.physics.model import Configuration
 from tether_ros.core.records.arrays import FloatArray
@@ -49,9 +50,11 @@ from tether_ros.core.run.plant import (
     JacobianFunction,
     Outcome,
     RightHandSide,
+    SolverFactory,
     Vectors,
     check_actuator_limits,
 )
+from tether_ros.core.run.triggers import ConditionTrigger
 
 COMPILED_PACKAGE = "tether_ros.core.lumped.compiled"
 """Imported on a compiled plant's first use only: it imports numba, which the rigid model never needs."""
@@ -82,6 +85,8 @@ class LumpedPlant:
     settings: LumpedSettings
     kernels: LumpedKernels = LumpedKernels.COMPILED
     """The compiled kernels or the Python reference (:class:`LumpedKernels`)."""
+    cuts: tuple[Cut, ...] = ()
+    """The segments broken so far (``sever`` events, :mod:`~tether_ros.core.lumped.sever`), in order."""
     chain: Chain = field(init=False, repr=False, compare=False)
     layout: LumpedLayout = field(init=False, repr=False, compare=False)
 
@@ -94,7 +99,7 @@ class LumpedPlant:
                 "the lumped model has no axial drive (docs/flexible.md section 2): set "
                 "axial_drive: false or tether.model: rigid",
             )
-        object.__setattr__(self, "chain", Chain.of(self.configuration, self.settings))
+        object.__setattr__(self, "chain", Chain.of(self.configuration, self.settings, self.cuts))
         object.__setattr__(self, "layout", LumpedLayout(self.settings.segments, model.outrigger is not None))
 
     @classmethod
@@ -108,8 +113,12 @@ class LumpedPlant:
         return replace(self, kernels=kernels)
 
     def after(self, configuration: Configuration) -> LumpedPlant:
-        """The plant with another configuration (after an event), lumped and computed as this one."""
-        return LumpedPlant(configuration, self.settings, self.kernels)
+        """The plant with another configuration (after an event), lumped, cut and computed as this one."""
+        return LumpedPlant(configuration, self.settings, self.kernels, self.cuts)
+
+    def severed(self, configuration: Configuration, cut: Cut) -> LumpedPlant:
+        """The plant on ``configuration`` with ``cut``'s segment broken too (a ``sever``, ``sever.py``)."""
+        return LumpedPlant(configuration, self.settings, self.kernels, (*self.cuts, cut))
 
     @cached_property
     def _kernel_data(self) -> Any:
@@ -140,6 +149,14 @@ class LumpedPlant:
             return self._jacobian.bound(controls)
         bound: JacobianFunction = self._compiled_jacobian.bound(controls)
         return bound
+
+    def solver(self, method: IntegratorMethod, controls: Controls) -> SolverFactory | None:
+        """The compiled DOP853 on the compiled kernels (:class:`~tether_ros.core.run.plant.SolverPlant`); the
+        Python reference path, and every other method, run the driver's (scipy's or CVODE's)."""
+        if self.kernels is LumpedKernels.PYTHON:
+            return None
+        factory: SolverFactory | None = compiled_kernels().compiled_solver(self._kernel_data, method, controls)
+        return factory
 
     def bandwidths(self) -> tuple[int, int]:
         """``(lower, upper)`` of the Jacobian's band in the layout (:class:`~tether_ros.core.run.plant.BandedPlant`):
@@ -205,6 +222,22 @@ class LumpedPlant:
     def apply(self, state: LumpedState, events: Sequence[PayloadEvent], event_id: str = "") -> Outcome[LumpedState]:
         impulse = handler_of(LUMPED_EVENTS, events, event_id, "lumped")
         return impulse(self, state, events, event_id)
+
+    @cached_property
+    def _strength_watch(self) -> ConditionTrigger | None:
+        strength = self.settings.breaking_stress
+        if strength is None:
+            return None
+        return ConditionTrigger(lambda state: overstress(self, state, strength), direction=1)
+
+    def strength_watch(self) -> ConditionTrigger | None:
+        """The tether's largest stress reaching ``settings.breaking_stress`` (``core/run/breaking.py``)."""
+        return self._strength_watch
+
+    def strength_breaks(self, state: LumpedState) -> tuple[PayloadEvent, ...]:
+        """The cut of the segment with the largest stress at ``state`` (:mod:`~tether_ros.core.lumped.strength`)."""
+        segment, _ = weakest(self, state)
+        return (break_at(self.chain, segment),)
 
     @cached_property
     def _last_sums(self) -> dict[str, Any]:
