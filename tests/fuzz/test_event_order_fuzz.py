@@ -63,3 +63,46 @@ def test_a_timed_schedule_is_refused_at_load_naming_an_event_or_runs_without_a_r
         assert summary.status is RunStatus.COMPLETED, (events, summary.stop_reason)
         return
     assert "case.yaml: events[e" in refusal, refusal
+
+
+F8_CUT = Path(__file__).resolve().parents[2] / "scenarios" / "f8_spinning_cut.yaml"
+LUMPED_SEGMENTS = 3
+"""Per sub-span: a cut below 1/3 of what is left breaks the root segment."""
+LUMPED_DURATION_S = 0.2
+LUMPED_TIMES_S = (0.0, 0.05, 0.1, 0.2, 0.3)
+"""On the 0.01 s step grid; the last is after the run's end (never applied)."""
+lumped_ats = st.one_of(
+    st.sampled_from([0.0, 0.1, 1.0 / 3.0, 0.5, 0.9]), st.floats(0.0, 1.0, exclude_max=True, allow_nan=False)
+)
+"""The root, a root segment's cut, the step to the second segment, the middle, the tip segment, anything."""
+
+
+@examples(15, 300)
+@given(st.data())
+def test_a_timed_schedule_on_the_lumped_tether_is_refused_at_load_naming_an_event_or_runs_without_a_refusal(
+    data: st.DataObject,
+) -> None:
+    """The lumped model cuts whole segments (an ``at`` below 1/n of what is left is a root cut, after which the
+    end takes no event): the load's replay follows its rule (its ``cut_rule``), not the rigid line's."""
+    count = data.draw(st.integers(1, 4))
+    events = []
+    for number in range(count):
+        kind = data.draw(st.sampled_from(["sever", "sever", "release", "loss", "capture"]))
+        event = _event(
+            kind, data.draw(st.sampled_from([1, 2])), data.draw(st.sampled_from(LUMPED_TIMES_S)), number, data
+        )
+        if kind == "sever":
+            event["at"] = data.draw(lumped_ats)
+        events.append(event)
+    document = read_yaml(F8_CUT.read_text(encoding="utf-8"))
+    document["tether"]["segments"] = LUMPED_SEGMENTS
+    document.update(duration=LUMPED_DURATION_S, events=events)
+    try:
+        scenario = parse_scenario(document, "case.yaml")
+    except ScenarioError as error:
+        refusal = str(error)
+    else:
+        summary = run_headless(scenario, None)
+        assert summary.status is RunStatus.COMPLETED, (events, summary.stop_reason)
+        return
+    assert "case.yaml: events[e" in refusal, refusal
