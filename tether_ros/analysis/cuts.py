@@ -7,7 +7,7 @@ after, the remaining system's orbit after it) and the bodies it cut off on ``/te
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -110,7 +110,7 @@ def cut_lines(scenario: RecordedScenario, events: TopicTable, released: TopicTab
             f"its perigee {surface_words(piece.perigee_m)})"
             for piece in cut
         )
-        where, rest = _where(scenario, row), _apsides(row, "com_orbit_after")
+        where, rest = _where(scenario, row, cut), _apsides(row, "com_orbit_after")
         lines.append(
             f"    t = {float(row['time']):,.3f} s  {row['id']}: {where}; cut off: {left or 'nothing recorded'}"
         )
@@ -157,9 +157,10 @@ def _apsides(row: Mapping[str, Any], orbit: str) -> str:
     return f"perigee {surface_words(perigee)}, apogee {surface_words(apogee)}"
 
 
-def _where(scenario: RecordedScenario, row: Mapping[str, Any]) -> str:
-    """Which sub-spans the cut ``row`` cut, and where along them when the scenario says."""
+def _where(scenario: RecordedScenario, row: Mapping[str, Any], cut: Sequence[Piece]) -> str:
+    """Which sub-spans the cut ``row`` cut (``cut`` its pieces), and where along them when the scenario says."""
     ends = [end for end in ENDS if float(row[f"end{end}_mass_before"]) != float(row[f"end{end}_mass_after"])]
+    ends = ends or sorted({piece.end for piece in cut})  # a bare piece of line: the end's body left before
     events = [event for event in _scenario_severs(scenario) if row["id"] in (event.get("id"), event.get("group"))]
     described = []
     for event in events:

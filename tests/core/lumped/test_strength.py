@@ -159,3 +159,19 @@ def test_tether_sim_and_the_bag_summary_say_the_tether_broke_with_none_of_it_lef
     assert "ENDED EARLY (the tether broke: none of it is left): the run stopped itself" in text
     assert "the run reported: the line broke at its strength" in text
     assert "the line broke at its strength: end 1's segment 1 of 10 from the root" in text  # the first break
+
+
+def test_a_second_break_of_an_end_whose_body_left_with_the_first_is_said_to_cut_that_end_s_sub_span(
+    tmp_path: Path,
+) -> None:
+    """capture_break's +20 m/s case breaks at end 1's tip segment, then mid-span at 20 s: the second piece is a
+    bare piece of line (no end body's mass changes), and the summary still names the sub-span it came from."""
+    from tether_ros.sweep.cases import case_scenario, expand
+    from tether_ros.sweep.spec import load_sweep
+
+    sweep = load_sweep(F6.parents[1] / "sweeps" / "capture_break.yaml")
+    (case,) = [case for case in expand(sweep) if case.values["dv"] == 20.0]
+    run_headless(case_scenario(sweep, case), tmp_path / "run")
+    text = summarise(tmp_path / "run")
+    assert f"s  {STRENGTH_BREAK_ID}_2: cut end 1's sub-span; cut off: {STRENGTH_BREAK_ID}_2.end1 (" in text
+    assert "a bare piece of line" in text
