@@ -61,8 +61,9 @@ def test_a_lumped_tether_leaves_what_it_does_not_give_to_the_model() -> None:
     assert isinstance(tether, LumpedTether)
     assert tether.youngs_modulus == pytest.approx(DYNEEMA_PA, rel=1e-15)
     own = set(LumpedTether.model_fields) - set(Tether.model_fields) - {"youngs_modulus"}
-    assert own == {"segments", "damping_ratio", "root_stiffness", "root_damping"}
-    assert all(getattr(tether, key) is None for key in own)
+    assert own == {"segments", "damping_ratio", "root_stiffness", "root_damping", "strength", "break_at_strength"}
+    assert all(getattr(tether, key) is None for key in own - {"break_at_strength"})
+    assert tether.break_at_strength is False  # a line breaks at its strength only when asked
 
 
 def test_a_lumped_tether_keeps_the_values_it_gives() -> None:

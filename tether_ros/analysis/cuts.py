@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from tether_ros.bags.tables import TopicTable
+from tether_ros.core.constants import PA_PER_GPA
 from tether_ros.core.physics.event_specs import EVENT_KIND_TABLE
 from tether_ros.core.physics.orbits import EARTH_RADIUS_M
 from tether_ros.core.run.breaking import STRENGTH_BREAK_ID
@@ -144,7 +145,7 @@ def strength_words(scenario: RecordedScenario, end: int, middle_m: float) -> str
     count = int(tether.get("segments") or LUMPED_SEGMENTS_DEFAULT)
     rest = float(tether.get("half_length", 0.0)) / count
     index = int(middle_m // rest) if rest > 0.0 else 0
-    stress = f"{float(strength) / 1e9:,.4g} GPa" if isinstance(strength, int | float) else "its strength"
+    stress = f"{float(strength) / PA_PER_GPA:,.4g} GPa" if isinstance(strength, int | float) else "its strength"
     return (
         f"the line broke at its strength: end {end}'s segment {index + 1} of {count} from the root "
         f"(u = {index * rest:,.1f} to {(index + 1) * rest:,.1f} m from the facility), its stress reaching "

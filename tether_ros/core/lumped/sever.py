@@ -25,9 +25,8 @@ from tether_ros.core.lumped.forces import segments
 from tether_ros.core.lumped.kinematics import chord
 from tether_ros.core.lumped.layout import LumpedState
 from tether_ros.core.lumped.pieces import released_chain
-from tether_ros.core.physics.event_specs import EventKind, Sever, check_distinct_ends
+from tether_ros.core.physics.event_specs import EventKind, Sever, check_distinct_ends, severed
 from tether_ros.core.physics.released import ReleasedBody
-from tether_ros.core.rigid.sever import severed
 from tether_ros.core.run.plant import Outcome
 
 if TYPE_CHECKING:

@@ -22,7 +22,7 @@ from typing import ClassVar, Protocol, TypeVar
 
 from tether_ros.core.enumerations import EVENT_KINDS, EventKindName
 from tether_ros.core.errors import EventRefusedError
-from tether_ros.core.physics.model import EndBody
+from tether_ros.core.physics.model import Configuration, EndBody
 from tether_ros.core.physics.velocities import PayloadVelocity
 
 BOTH_ENDS = 3
@@ -148,6 +148,15 @@ def check_tether_left(tip1: float, tip2: float) -> None:
     of the sub-spans towards end 1 and end 2 after them (the tether is ``[tip2, tip1]``)."""
     if not tip1 - tip2 > 0.0:
         raise EventRefusedError("at", "the cuts leave no tether (both sub-spans cut at the facility)")
+
+
+def severed(config: Configuration, sever: Sever, cut: float) -> Configuration:
+    """The configuration left by a cut at material coordinate ``cut``: end ``sever.end`` there, without a body."""
+    extents = [config.end_coordinate(1), -config.end_coordinate(2)]
+    extents[sever.end - 1] = cut if sever.end == 1 else -cut
+    bodies = {1: config.end1, 2: config.end2}
+    bodies[sever.end] = sever.body_after(bodies[sever.end])
+    return replace(config, end1=bodies[1], end2=bodies[2], subspans=(extents[0], extents[1]))
 
 
 def check_held_facility(axial_drive: bool) -> None:

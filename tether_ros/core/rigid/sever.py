@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import replace
 
 from tether_ros.core.physics.event_specs import (
     EventKind,
@@ -18,6 +17,7 @@ from tether_ros.core.physics.event_specs import (
     check_distinct_ends,
     check_held_facility,
     check_tether_left,
+    severed,
 )
 from tether_ros.core.physics.model import Configuration
 from tether_ros.core.physics.released import ReleasedBody
@@ -64,15 +64,6 @@ def cut_off_body(config: Configuration, state: MotionState, sever: Sever, body_i
 
 def _along_centre(state: MotionState, material_coordinate: float) -> tuple[FloatArray, FloatArray]:
     return material_point_position(state, material_coordinate), material_point_velocity(state, material_coordinate)
-
-
-def severed(config: Configuration, sever: Sever, cut: float) -> Configuration:
-    """The configuration left by a cut at material coordinate ``cut``: end ``sever.end`` there, without a body."""
-    extents = [config.end_coordinate(1), -config.end_coordinate(2)]
-    extents[sever.end - 1] = cut if sever.end == 1 else -cut
-    bodies = {1: config.end1, 2: config.end2}
-    bodies[sever.end] = sever.body_after(bodies[sever.end])
-    return replace(config, end1=bodies[1], end2=bodies[2], subspans=(extents[0], extents[1]))
 
 
 def apply_severs(
