@@ -143,7 +143,15 @@ def relative_points(y: FloatArray, positions: IntArray, velocities: IntArray, fa
     oy = np.empty(count)
     ovx = np.empty(count)
     ovy = np.empty(count)
-    for point in range(count):
+    relative_points_into(y, positions, velocities, facility, ox, oy, ovx, ovy)
+    return ox, oy, ovx, ovy
+
+
+@kernel
+def relative_points_into(y: FloatArray, positions: IntArray, velocities: IntArray, facility: int, ox: FloatArray,
+                         oy: FloatArray, ovx: FloatArray, ovy: FloatArray) -> None:  # fmt: skip
+    """:func:`relative_points` into the given vectors (a solver's stages allocate nothing)."""
+    for point in range(positions.shape[0]):
         ox[point] = y[positions[point, 0]]
         oy[point] = y[positions[point, 1]]
         ovx[point] = y[velocities[point, 0]]
@@ -152,7 +160,6 @@ def relative_points(y: FloatArray, positions: IntArray, velocities: IntArray, fa
     oy[facility] = 0.0
     ovx[facility] = 0.0
     ovy[facility] = 0.0
-    return ox, oy, ovx, ovy
 
 
 @kernel

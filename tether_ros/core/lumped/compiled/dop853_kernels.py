@@ -23,7 +23,7 @@ import numpy as np
 from scipy.integrate import DOP853
 
 from tether_ros.core.lumped.compiled.arithmetic import kernel
-from tether_ros.core.lumped.compiled.rhs import right_hand_side
+from tether_ros.core.lumped.compiled.rhs import WORK_ROWS, right_hand_side, right_hand_side_into
 from tether_ros.core.records.arrays import FloatArray
 
 SAFETY = 0.9
@@ -127,6 +127,7 @@ def step(t: float, y: FloatArray, f: FloatArray, h_abs: float, t_bound: float, d
     rejected = False
     evaluations = 0
     point = np.empty(n)
+    work = np.empty((WORK_ROWS, kernel_arrays[0].shape[0]))
     while True:
         if h_abs < min_step:
             return TOO_SMALL, t, y, 0.0, h_abs, evaluations
@@ -141,9 +142,9 @@ def step(t: float, y: FloatArray, f: FloatArray, h_abs: float, t_bound: float, d
 
         stages[0] = f
         for row in range(1, STAGES):
-            stages[row] = right_hand_side(_combine(stages, row, y, h, point), torque, *kernel_arrays)
+            right_hand_side_into(work, stages[row], _combine(stages, row, y, h, point), torque, *kernel_arrays)
         y_new = y + h * _weighted(stages, STAGES, B)
-        stages[STAGES] = right_hand_side(y_new, torque, *kernel_arrays)
+        right_hand_side_into(work, stages[STAGES], y_new, torque, *kernel_arrays)
         evaluations += STAGES
 
         scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
@@ -178,8 +179,9 @@ def dense_polynomial(stages: FloatArray, t_old: float, h: float, y_old: FloatArr
                      torque: float, kernel_arrays: Any) -> FloatArray:  # fmt: skip
     """scipy's ``DOP853._dense_output_impl``: the three extra stages into ``stages``, then the polynomial."""
     point = np.empty(y.shape[0])
+    work = np.empty((WORK_ROWS, kernel_arrays[0].shape[0]))
     for row in range(STAGES + 1, EXTENDED_STAGES):
-        stages[row] = right_hand_side(_combine(stages, row, y_old, h, point), torque, *kernel_arrays)
+        right_hand_side_into(work, stages[row], _combine(stages, row, y_old, h, point), torque, *kernel_arrays)
     polynomial = np.empty((INTERPOLATOR_POWER, y.shape[0]))
     delta = y - y_old
     f_old = stages[0]

@@ -12,7 +12,13 @@ import math
 import numpy as np
 
 from tether_ros.core.lumped.clamp import CLAMP_GAIN
-from tether_ros.core.lumped.compiled.arithmetic import IntArray, complex_abs, kernel, relative_points, segment_span
+from tether_ros.core.lumped.compiled.arithmetic import (
+    IntArray,
+    complex_abs,
+    kernel,
+    relative_points_into,
+    segment_span,
+)
 from tether_ros.core.lumped.compiled.data import (
     F_CLAMP_CORE_SQUARED,
     F_GRAVITY_SHARE,
@@ -75,12 +81,31 @@ def segment_tension(stiffness: float, damping: float, rest_length: float, length
     return elastic, tension
 
 
+WORK_ROWS = 8
+"""The per-point vectors of one evaluation: offsets and rates (4), forces (2), accelerations (2)."""
+
+
 @kernel
 def right_hand_side(y: FloatArray, torque: float, positions: IntArray, velocities: IntArray, coordinates: IntArray,
                     rates: IntArray, scalars: IntArray, floats: FloatArray, integers: IntArray,
                     inverse_masses: FloatArray, stiffness: FloatArray, damping: FloatArray,
                     rigger_mu_masses: FloatArray, rigger_offsets: FloatArray) -> FloatArray:  # fmt: skip
     """``y'`` at ``y`` with the motor torque ``torque`` held (the layout's and chain's arrays: :class:`KernelData`)."""
+    derivative = np.empty_like(y)
+    right_hand_side_into(np.empty((WORK_ROWS, positions.shape[0])), derivative, y, torque, positions, velocities,
+                         coordinates, rates, scalars, floats, integers, inverse_masses, stiffness, damping,
+                         rigger_mu_masses, rigger_offsets)  # fmt: skip
+    return derivative
+
+
+@kernel
+def right_hand_side_into(work: FloatArray, derivative: FloatArray, y: FloatArray, torque: float, positions: IntArray,
+                         velocities: IntArray, coordinates: IntArray, rates: IntArray, scalars: IntArray,
+                         floats: FloatArray, integers: IntArray, inverse_masses: FloatArray, stiffness: FloatArray,
+                         damping: FloatArray, rigger_mu_masses: FloatArray, rigger_offsets: FloatArray
+                         ) -> None:  # fmt: skip
+    """:func:`right_hand_side` into ``derivative`` (every component written), with ``work`` (``WORK_ROWS`` x the
+    points) for its per-point vectors: a solver's stages allocate nothing."""
     count = positions.shape[0]
     facility = integers[I_FACILITY]
     fused = integers[I_FUSED_ABS] != 0
@@ -90,10 +115,11 @@ def right_hand_side(y: FloatArray, torque: float, positions: IntArray, velocitie
     py = y[positions[facility, 1]]
     pvx = y[velocities[facility, 0]]
     pvy = y[velocities[facility, 1]]
-    ox, oy, ovx, ovy = relative_points(y, positions, velocities, facility)
+    ox, oy, ovx, ovy, fx, fy, ax, ay = work[0], work[1], work[2], work[3], work[4], work[5], work[6], work[7]
+    relative_points_into(y, positions, velocities, facility, ox, oy, ovx, ovy)
 
-    fx = np.zeros(count)
-    fy = np.zeros(count)
+    fx[:] = 0.0
+    fy[:] = 0.0
     segment_dissipation = 0.0
     for segment in range(count - 1):
         dx, dy, wx, wy = segment_span(ox, oy, ovx, ovy, segment)
@@ -129,8 +155,6 @@ def right_hand_side(y: FloatArray, torque: float, positions: IntArray, velocitie
     fy[facility] = facility_fy
 
     rigged = integers[I_OUTRIGGER] != 0
-    ax = np.empty(count)
-    ay = np.empty(count)
     for point in range(count):
         bx = ox[point] + px
         by = oy[point] + py
@@ -179,7 +203,6 @@ def right_hand_side(y: FloatArray, torque: float, positions: IntArray, velocitie
         facility_ay += sum_y * inverse_facility
         outrigger_accel = (gravity_torque - torque) / floats[F_OUTRIGGER_INERTIA]
 
-    derivative = np.empty_like(y)
     for item in range(coordinates.shape[0]):
         derivative[coordinates[item]] = y[rates[item]]
     for point in range(count):
@@ -203,4 +226,3 @@ def right_hand_side(y: FloatArray, torque: float, positions: IntArray, velocitie
     derivative[scalars[S_MOTOR_WORK]] = torque * (rotor_rate - stator)
     derivative[scalars[S_AXIAL_WORK]] = 0.0
     derivative[scalars[S_DISSIPATED]] = segment_dissipation + clamp_dissipation
-    return derivative
