@@ -408,9 +408,8 @@ def test_an_event_kind_runs_after_editing_only_the_files_of_its_recipe(tmp_path:
     lumped = scenario_file(tmp_path, "f6_capture_shock", name="marked_lumped", events=[mark])
     refused = run_in(copy, "sim", str(lumped), "--headless", "-q", "-o", str(tmp_path / "refused"))
     assert refused.returncode == 2
-    assert "events[here].kind: the lumped model cannot apply a mark event (it applies capture, loss, release)" in (
-        refused.stderr
-    )
+    refusal = "events[here].kind: the lumped model cannot apply a mark event (it applies capture, loss, release, sever)"
+    assert refusal in refused.stderr
     assert not (tmp_path / "refused").exists()
 
 

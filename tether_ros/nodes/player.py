@@ -26,6 +26,7 @@ import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor  # type: ignore[import-untyped]
 from rclpy.duration import Duration
 from rclpy.exceptions import ParameterUninitializedException
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -36,7 +37,7 @@ from tether_ros import topics
 from tether_ros.bags.errors import BagError
 from tether_ros.bags.reader import BagReader
 from tether_ros.core.constants import NANOSECONDS_PER_SECOND
-from tether_ros.nodes.common import ACK_TIMEOUT_S, message_class, parse_help
+from tether_ros.nodes.common import ACK_TIMEOUT_S, TetherNode, message_class, parse_help
 from tether_ros.nodes.errors import NodeError
 from tether_ros.nodes.rclpy_qos import publisher_for_recorded
 from tether_ros.runner.pacing import MAX_SLEEP_S
@@ -69,7 +70,7 @@ class PlaySettings:
     queue_depth: int
 
 
-class Player(Node):
+class Player(TetherNode):
     """The player node; :meth:`play` publishes the bag once (or until stopped when looping)."""
 
     def __init__(
@@ -228,6 +229,19 @@ class Player(Node):
                 self.get_logger().warning(f"{publisher.topic_name}: not every message was acknowledged")
 
 
+def _spun_while(node: Node, work: Callable[[], int]) -> int:
+    """``work()`` while an executor thread answers ``node``'s services (its parameters: ``ros2 param get``)."""
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    spinner = threading.Thread(target=executor.spin, name="player services", daemon=True)
+    spinner.start()
+    try:
+        return work()
+    finally:
+        executor.shutdown()
+        spinner.join()
+
+
 def run(
     args: list[str] | None = None,
     parameter_overrides: Sequence[Parameter] = (),
@@ -245,7 +259,7 @@ def run(
     player: Player | None = None
     try:
         player = Player(stop, tap, parameter_overrides=list(parameter_overrides))
-        published = player.play()
+        published = _spun_while(player, player.play)
         player.get_logger().info(f"published {published} messages from {player.settings.bag}")
     except SubscriberWaitError as error:
         print(f"player: {error}", file=sys.stderr, flush=True)
