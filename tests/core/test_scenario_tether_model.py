@@ -11,6 +11,7 @@ from tether_ros.core.rigid.spec import RigidTether
 from tether_ros.core.run.build import build_run
 from tether_ros.core.scenario.bounds import MAX_SEGMENTS
 from tether_ros.core.scenario.schema import (
+    Scenario,
     ScenarioError,
     load_scenario_text,
     parse_scenario,
@@ -62,8 +63,17 @@ def test_a_lumped_tether_leaves_what_it_does_not_give_to_the_model() -> None:
     assert tether.youngs_modulus == pytest.approx(DYNEEMA_PA, rel=1e-15)
     own = set(LumpedTether.model_fields) - set(Tether.model_fields) - {"youngs_modulus"}
     assert own == {"segments", "damping_ratio", "root_stiffness", "root_damping", "strength", "break_at_strength"}
-    assert all(getattr(tether, key) is None for key in own - {"break_at_strength"})
-    assert tether.break_at_strength is False  # a line breaks at its strength only when asked
+    assert all(getattr(tether, key) is None for key in own)
+    assert tether.breaking_stress is None  # a line breaks at its strength only when asked
+
+
+def test_a_rigid_scenario_s_dump_made_lumped_is_a_lumped_scenario() -> None:
+    # what a sweep or the benchmark does: the rigid tether's dump (the other models' keys None) with a model's keys
+    document = parse_scenario(_document()).model_dump()
+    document["tether"] = {**document["tether"], "model": "lumped", "youngs_modulus": DYNEEMA_PA}
+    tether = Scenario.model_validate(document).tether
+    assert isinstance(tether, LumpedTether)
+    assert tether.breaking_stress is None
 
 
 def test_a_lumped_tether_keeps_the_values_it_gives() -> None:

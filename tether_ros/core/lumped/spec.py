@@ -67,9 +67,10 @@ class LumpedTether(Tether):
     """N m/rad, the root clamp's spring; the model's default when left out."""
     root_damping: Annotated[float, Field(le=MAX_ROOT_DAMPING_NMSPRAD, allow_inf_nan=False)] | None = None
     """N m s/rad, the root clamp's damper; the model's default when left out."""
-    break_at_strength: bool = False
+    break_at_strength: bool | None = None
     """A segment whose stress reaches the line's strength breaks there and then, as a cut (docs/flexible.md
-    section 3); off by default: the line then carries any tension."""
+    section 3); off when left out (None, as another model's scenario leaves it): the line then carries any
+    tension."""
     strength: Annotated[float, Field(gt=0.0, le=MAX_STRENGTH_PA, allow_inf_nan=False)] | None = None
     """Pa, what the line breaks at (with ``break_at_strength``); the taper's strength when left out."""
 
