@@ -10,7 +10,7 @@
 #   make demo       the cislunar exchange of scenarios/demo.yaml through every node into bags/demo
 #   make sweep-demo 40 cases of the demo's Monte Carlo (sweeps/demo_monte_carlo.yaml) on Dask into bags/sweep_demo
 #   make sweep-demo-flexible  40 cases of the flexible demo's Monte Carlo against its rigid twin
-#                   (sweeps/demo_flexible_monte_carlo.yaml) into bags/sweep_demo_flexible (slow: minutes a case)
+#                   (sweeps/demo_flexible_monte_carlo.yaml) into bags/sweep_demo_flexible (about 3 minutes)
 #   make report     run every validation case and write docs/validation/report.md with its figures
 #   make fuzz       the long fuzz campaign: tests/fuzz with many more examples, then mutated scenarios
 #                   and damaged bags through the command line, hostile Foxglove clients against a run's live
@@ -175,8 +175,8 @@ sweep-demo: build
 	@cat bags/sweep_demo/summary.md
 
 # The first 40 draws of sweeps/demo_flexible_monte_carlo.yaml (the demo Monte Carlo's errors on the Zylon
-# line of scenarios/demo_flexible.yaml, each case also on the rigid model): minutes a case, so the 40 took
-# 38 minutes on 2 busy cores (1.04 cases per minute). Overwrites only bags/sweep_demo_flexible; prints the
+# line of scenarios/demo_flexible.yaml, each case also on the rigid model): the 40 took 181 s on 2 cores at
+# load 2 (13.2 cases per minute; 38 minutes before the compiled DOP853). Overwrites only bags/sweep_demo_flexible; prints the
 # wall time and the cases per minute, then summary.md.
 .PHONY: sweep-demo-flexible
 sweep-demo-flexible: build

@@ -2,12 +2,12 @@
 # (docs/flexible.md): the tether catches P1 (end 1, from a lunar transfer orbit) and P2 (end 2, from Earth,
 # dv = 0.05 m/s, alpha = 1 mrad) at perigee with the tether vertical, carries them for one orbit and throws
 # both at the next perigee (P1 down; P2 up, but not to the Moon: the rigid demo's P2 reaches 0.9999 of the
-# Moon's distance, this one's overshoots it (1,280,445 km in the shipped bag, 556,000 to 1,280,000 km at other
+# Moon's distance, this one's overshoots it (1,040,116 km in a run today, 556,000 to 1,280,000 km at other
 # tolerances: the ringing tip's velocity at the throw is not settled, docs/flexible.md section 7; the sweep
 # sweeps/demo_flexible_monte_carlo.yaml gives its distribution): the spin stretches the line by up to 234 m and
 # rings it, the spin falls from 0.2308 to 0.2244 rad/s, and P2 leaves 65 m/s faster. `tether bag summary`
-# tells it against this scenario on the rigid model, run again). The run takes minutes (about 3.5 minutes of
-# one core: 20 segments, undamped, 9,000 s), not the rigid demo's seconds. The Sun tether is a braided Zylon
+# tells it against this scenario on the rigid model, run again). The run takes about 10 to 20 s headless (20
+# segments, undamped, 9,000 s: the compiled DOP853), not the rigid demo's few seconds. The Sun tether is a braided Zylon
 # HM line, tapered
 # as Sun et al. taper it but for Zylon's density and half its fibre's strength (a safety factor of 2: 2.9 GPa
 # for 700 kg at 1.08 times the tip speed): 7,953 kg per sub-span instead of the 1,243 kg of Sun et al.'s
