@@ -174,7 +174,7 @@ def evaluate_reset(runs: RunSet, out: Path) -> CaseResult:
                      "loop resets in minutes, 002's open loop in hours)."),
     )  # fmt: skip
     notes = (
-        f"Controller `axial_reset` (tether_ros/core/run/control.py): the facility and the rest of the body form a "
+        f"Controller `axial_reset` (tether_ros/core/run/feedback.py): the facility and the rest of the body form a "
         f"pair along the tether whose separation x obeys μ_r (ẍ − φ̇² x) = F_z; the law cancels the centrifugal "
         f"term and places a double pole, F_z = μ_r (−φ̇² x − 2 ζ ω_n ż − ω_n² x), saturated. Limits and gains of "
         f"every S6 run: {_controller_limits(scenario)}. The motor keeps its 25 MN m throughout.",
