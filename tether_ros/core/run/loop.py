@@ -174,7 +174,10 @@ class Run:
 
     def _strength_watch(self) -> ConditionTrigger | None:
         """The plant's watch for a break at its strength, if it has one (the same object while the plant is)."""
-        return self.plant.strength_watch() if isinstance(self.plant, BreakingPlant) else None
+        # getattr, not isinstance with the runtime-checkable BreakingPlant: that costs 10 to 35 us a control step
+        strength_watch = getattr(self.plant, "strength_watch", None)
+        watch: ConditionTrigger | None = None if strength_watch is None else strength_watch()
+        return watch
 
     def schedule(self, groups: Sequence[EventGroup]) -> None:
         """Schedule event groups; one with the id of a pending group joins it (keeping its trigger).
