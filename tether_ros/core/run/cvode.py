@@ -103,11 +103,11 @@ class CvodeSolver:
         self.njev = 0
         self.nlu = 0
         self.out_of_steps = False
+        """The last :meth:`advance_to` took ``max_num_steps`` steps without reaching its time."""
         self.tries = 0
         """CVODE's step tries as the right-hand side saw them: the distinct times it was evaluated at (its BDF and
         Adams correctors evaluate it only at the end of the step they try; a retried step counts twice, and the
         first step's size estimate a few). scikit-sundae does not expose CVODE's count of steps."""
-        """The last :meth:`advance_to` took ``max_num_steps`` steps without reaching its time."""
         self._t_old = self.t
         self._interpolated = False
         """The dense output was evaluated since the last step."""
@@ -195,13 +195,10 @@ class CvodeSolver:
         if float(result.t) == self.t:
             self.status = "failed"
             return f"CVODE: the step size fell below the spacing between numbers at t = {self.t} s"
-        self._t_old, self.t = self.t, float(result.t)
-        self.y = result.y
-        self.step_size = self.t - self._t_old
+        self._t_old = self.t
+        self.step_size = float(result.t) - self._t_old
         self.nfev, self.njev = int(result.nfev), int(result.njev)
-        if result.status == TSTOP_RETURN or self.t >= self.t_bound:
-            self.t = self.t_bound
-            self.status = "finished"
+        self._arrive(result)
         return None
 
     def advance_to(self, time: float) -> str | None:
@@ -218,12 +215,15 @@ class CvodeSolver:
             if self.out_of_steps:  # CVODE returns where it got to
                 self.t, self.y = float(result.t), result.y
             return self._message(result)
-        self._t_old, self.t = self.t, float(result.t)
-        self.y = result.y
+        self._arrive(result)
+        return None
+
+    def _arrive(self, result: Any) -> None:
+        """At a successful call's time and state: on the bound, finished."""
+        self.t, self.y = float(result.t), result.y
         if result.status == TSTOP_RETURN or self.t >= self.t_bound:
             self.t = self.t_bound
             self.status = "finished"
-        return None
 
     def _creep(self) -> None:
         """A bound within rounding of the start (below ``2 eps |t|``): one Euler step, exact to its rounding."""

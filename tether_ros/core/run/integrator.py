@@ -460,20 +460,7 @@ class Leg(Generic[StateT]):
     def _step(self) -> list[_Watch]:
         """One natural step; the watches armed inside it, or armed and changing sign over it."""
         solver = self._solver
-        t_before, y_before = float(solver.t), np.array(solver.y)
-        try:
-            message = solver.step()
-        except _UNWOUND as error:
-            raise self._failure(error, t_before, y_before) from None
-        if solver.status == "failed":
-            raise IntegrationFailedError(str(message), t_before, self._state(t_before, solver.y))
-        if not np.isfinite(solver.y).all():  # an unmonitored component (infinite atol) can take a NaN
-            bad = self._non_finite(float(solver.t), solver.y)
-            raise IntegrationFailedError(
-                f"the solver's state became non-finite ({bad}) in its step from t = {t_before} s",
-                t_before,
-                self._state(t_before, y_before),
-            )
+        t_before = self._move(solver.step, "in its step from t = {start} s")
         if not self.budget.spend():
             raise self.budget.exceeded(float(solver.t), self.step_size, self._state(float(solver.t), solver.y))
         self.steps += 1
@@ -521,26 +508,34 @@ class Leg(Generic[StateT]):
         step at a time, so that CVODE sizes it as it always does). Its steps are counted as CVODE's tries
         (:attr:`CvodeSolver.tries`: the binding does not expose CVODE's count), and ``max_steps`` bounds each
         call, in CVODE."""
-        t_before, y_before = float(solver.t), np.array(solver.y)
         tries = solver.tries
+        self._move(partial(solver.advance_to, end), f"on its way from t = {{start}} s to {end} s")
+        self.steps += solver.tries - tries
+        self._dense = None
+        return solver.y
+
+    def _move(self, move: Callable[[], str | None], where: str) -> float:
+        """The solver moved by ``move`` (a natural step, or CVODE to a time); the time it moved from. Its failure
+        (``move``'s message), CVODE running out of ``max_steps`` in one call, or a non-finite state reached raise
+        the driver's errors, ``where`` (with ``{start}``, that time) saying over what."""
+        solver = self._solver
+        t_before, y_before = float(solver.t), np.array(solver.y)
         try:
-            message = solver.advance_to(end)
+            message = move()
         except _UNWOUND as error:
             raise self._failure(error, t_before, y_before) from None
-        self.steps += solver.tries - tries
-        if solver.out_of_steps:
+        if isinstance(solver, CvodeSolver) and solver.out_of_steps:
             raise self.budget.exceeded(float(solver.t), self.step_size, self._state(float(solver.t), solver.y))
         if solver.status == "failed":
-            raise IntegrationFailedError(str(message), t_before, self._state(t_before, y_before))
-        if not np.isfinite(solver.y).all():
+            raise IntegrationFailedError(str(message), t_before, self._state(t_before, solver.y))
+        if not np.isfinite(solver.y).all():  # an unmonitored component (infinite atol) can take a NaN
             bad = self._non_finite(float(solver.t), solver.y)
             raise IntegrationFailedError(
-                f"the solver's state became non-finite ({bad}) on its way from t = {t_before} s to {end} s",
+                f"the solver's state became non-finite ({bad}) {where.format(start=t_before)}",
                 t_before,
                 self._state(t_before, y_before),
             )
-        self._dense = None
-        return solver.y
+        return t_before
 
     def locate(self, sample_times: Sequence[float] = ()) -> tuple[_Hit | None, list[StateT]]:
         """Integrate to the bound, or to the first watch (all armed) located to rounding; samples on the way."""
