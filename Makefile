@@ -11,6 +11,9 @@
 #   make sweep-demo 40 cases of the demo's Monte Carlo (sweeps/demo_monte_carlo.yaml) on Dask into bags/sweep_demo
 #   make sweep-demo-flexible  40 cases of the flexible demo's Monte Carlo against its rigid twin
 #                   (sweeps/demo_flexible_monte_carlo.yaml) into bags/sweep_demo_flexible (about 3 minutes)
+#   make sweep-demo-flexible-break  20 cases of the flexible demo breaking at its fibre's strength under
+#                   widened capture angle errors (sweeps/demo_flexible_break.yaml): the fraction whose line
+#                   breaks, into bags/sweep_demo_flexible_break (about 5 minutes)
 #   make report     run every validation case and write docs/validation/report.md with its figures
 #   make fuzz       the long fuzz campaign: tests/fuzz with many more examples, then mutated scenarios
 #                   and damaged bags through the command line, hostile Foxglove clients against a run's live
@@ -183,6 +186,16 @@ sweep-demo-flexible: build
 	@rm -rf bags/sweep_demo_flexible
 	@$(ENV) && ./tether sweep sweeps/demo_flexible_monte_carlo.yaml --output bags/sweep_demo_flexible --samples 40
 	@cat bags/sweep_demo_flexible/summary.md
+
+# The first 20 draws of sweeps/demo_flexible_break.yaml (issue 27: the flexible demo's line breaking at its
+# fibre's 5.8 GPa, the capture angle error widened to N(0, 40 mrad)): the fraction of cases whose line breaks,
+# and each case's largest stress over the strength. Overwrites only bags/sweep_demo_flexible_break; prints the
+# wall time and the cases per minute, then summary.md.
+.PHONY: sweep-demo-flexible-break
+sweep-demo-flexible-break: build
+	@rm -rf bags/sweep_demo_flexible_break
+	@$(ENV) && ./tether sweep sweeps/demo_flexible_break.yaml --output bags/sweep_demo_flexible_break --samples 20
+	@cat bags/sweep_demo_flexible_break/summary.md
 
 # The property tests with HYPOTHESIS_PROFILE=campaign, then the command-line campaigns (scenarios, bags,
 # the live view, sweeps) and the nodes' (runtime parameters, service, action, external controller over DDS);

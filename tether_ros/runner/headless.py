@@ -12,7 +12,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from contextlib import nullcontext
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +23,7 @@ from tether_ros.bags.writer import BagWriter, WriterOptions
 from tether_ros.core.constants import NANOSECONDS_PER_SECOND
 from tether_ros.core.enumerations import EVENT_KINDS
 from tether_ros.core.records.controls import Controls
+from tether_ros.core.run.breaking import StrengthPeak
 from tether_ros.core.run.build import build_run
 from tether_ros.core.run.control import Controller
 from tether_ros.core.run.loop import EventRefusal, Run, RunStatus, stop_description
@@ -54,6 +55,9 @@ class RunSummary:
     """Why the run ended early, for the user ('' when it completed)."""
     interrupted: bool = False
     """A signal (Ctrl-C, SIGTERM) ended the run; the bag holds the steps before it, and is closed."""
+    strength_peak: StrengthPeak | None = None
+    """The largest stress over strength the run's strength watch saw (``core/run/breaking.py``); None: the line
+    does not break at its strength (``tether.break_at_strength`` off, or the rigid model)."""
 
     @property
     def real_time_factor(self) -> float:
@@ -194,4 +198,5 @@ def run_headless(
         refusals=tuple(refusals),
         stop_reason=reason,
         interrupted=interrupted,
+        strength_peak=replace(run.strength_peak) if run.strength_peak.seen else None,  # a copy: frozen
     )

@@ -38,6 +38,7 @@ RIGID_RELEASED = "rigid_released"
 LOSS_KIND = 1
 """PayloadEventRequest.KIND_LOSS, as reports carry it."""
 LINE_CUT_METRIC = "line_cut"
+PEAK_STRESS_METRIC = "peak_stress"
 
 
 class RigidTwinError(SweepError):
@@ -200,6 +201,25 @@ def line_cut(run: FinishedRun) -> Row:
     return row
 
 
+def breaking_stress(scenario: Scenario) -> float | None:
+    """Pa, the stress the scenario's line breaks at (``tether.break_at_strength``); None: it does not break."""
+    from tether_ros.core.lumped.spec import LumpedTether
+
+    tether = scenario.tether
+    return tether.breaking_stress if isinstance(tether, LumpedTether) else None
+
+
+def peak_stress(run: FinishedRun) -> Row:
+    """How near the line came to breaking: its largest segment stress over the strength it breaks at (1: it
+    broke), that stress (Pa) and when (s; a break's: the first), as the run's strength watch saw them at the
+    solver's steps (``core/run/breaking.py``, ``StrengthPeak``). Missing for a line that does not break at its
+    strength."""
+    peak, strength = run.summary.strength_peak, breaking_stress(run.scenario)
+    if peak is None or strength is None:
+        return {}
+    return {"peak_stress_ratio": peak.ratio, "peak_stress": peak.ratio * strength, "peak_stress_time": peak.time}
+
+
 def ended_early(run: FinishedRun) -> Row:
     """Whether the run stopped before its duration (an end stop, a refused event), and why."""
     from tether_ros.core.run.loop import RunStatus
@@ -217,6 +237,7 @@ METRICS: dict[str, Callable[[FinishedRun], Row]] = {
     "energy_balance": energy_balance,
     "final_spin_rate": final_spin_rate,
     LINE_CUT_METRIC: line_cut,
+    PEAK_STRESS_METRIC: peak_stress,
     "ended_early": ended_early,
 }
 """Metric name (as a sweep file lists it) to its extractor; docs/sweeps.md lists their columns."""
@@ -231,6 +252,7 @@ METRIC_COLUMNS: dict[str, tuple[str, ...]] = {
     "energy_balance": ("energy_balance",),
     "final_spin_rate": ("final_spin_rate",),
     LINE_CUT_METRIC: ("line_cut", "line_broke", "first_cut_time"),
+    PEAK_STRESS_METRIC: ("peak_stress_ratio", "peak_stress", "peak_stress_time"),
     "ended_early": ("ended_early", "stop_reason"),
 }
 """Metric name to the columns it writes, as regular expressions matched whole (a parameter must not be named
@@ -246,6 +268,7 @@ METRIC_TOPICS: dict[str, tuple[str, ...]] = {
     "energy_balance": (topic_names.STATE,),
     "final_spin_rate": (topic_names.STATE,),
     LINE_CUT_METRIC: (topic_names.EVENTS,),
+    PEAK_STRESS_METRIC: (),
     "ended_early": (),
 }
 """Metric name to the topics it reads: a case keeps only these in memory."""
@@ -266,6 +289,8 @@ COLUMN_UNITS: tuple[tuple[str, str], ...] = (
     (r"max_root_stress", "Pa"),
     (r"final_spin_rate", "rad/s"),
     (r"first_cut_time", "s"),
+    (r"peak_stress", "Pa"),
+    (r"peak_stress_time", "s"),
 )
 """A metric column's unit, by regular expression matched whole (columns not listed have none: eccentricity,
 energy_balance, flags and reasons)."""

@@ -28,7 +28,7 @@ from tether_ros.core.scenario.schema import (
 from tether_ros.core.scenario.sections import KeyedValueError
 from tether_ros.sweep import paths
 from tether_ros.sweep.errors import SweepError
-from tether_ros.sweep.metrics import METRICS, RIGID_TWIN_METRIC, metric_of_column
+from tether_ros.sweep.metrics import METRICS, PEAK_STRESS_METRIC, RIGID_TWIN_METRIC, breaking_stress, metric_of_column
 from tether_ros.sweep.task import BOOKKEEPING_COLUMNS
 
 MAX_SWEEP_BYTES = 1024 * 1024
@@ -412,6 +412,11 @@ def with_base(spec: SweepSpec, source: Path) -> LoadedSweep:
             seen[path] = index
     for path in spec.rigid_twin.shift if spec.rigid_twin is not None else ():
         _check_shifted(document, path, where)
+    if PEAK_STRESS_METRIC in spec.metrics and breaking_stress(base) is None:
+        raise SweepError(
+            f"{where}: metrics: {PEAK_STRESS_METRIC} is the stress over the strength the line breaks at, and the base "
+            "(overrides applied) does not break: it needs a lumped tether with tether.break_at_strength: true"
+        )
     return LoadedSweep(spec=spec, source=source, base_path=base_path, base=base)
 
 

@@ -4,7 +4,9 @@ watch fires (a ``sever`` where the line broke), reported under :data:`STRENGTH_B
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
 from tether_ros.core.physics.event_specs import PayloadEvent
@@ -25,9 +27,50 @@ class BreakingPlant(Protocol):
     """A plant whose line can break by itself."""
 
     def strength_watch(self) -> ConditionTrigger | None:
-        """The trigger whose root is a break (the same object for the plant's life), or None: it does not break."""
+        """The trigger whose root is a break (the same object for the plant's life), or None: it does not break.
+        Its condition is the line's largest stress over its strength, less 1 (:class:`StrengthPeak` reads it)."""
         ...
 
     def strength_breaks(self, state: Any) -> Sequence[PayloadEvent]:
         """The events of the break located at ``state``."""
         ...
+
+
+@dataclass
+class StrengthPeak:
+    """The largest stress over strength of a run's line (issue 27's sweeps: how near each case came to breaking).
+
+    Below the strength, its strength watches' values wherever the solver evaluated them: at the end of every
+    natural step and at the points the location of a trigger tries inside one (so the step that carries the
+    run past a located event, before the run goes back to its instant, counts too: at most one solver step of
+    the motion without the event). A value at or past the strength is a break's crossing, which the run
+    locates and applies: the peak is then the strength itself, at the break (:meth:`broke`). The peak between
+    two steps is not seen, as the break itself does not see it.
+    """
+
+    ratio: float = -math.inf
+    """1, the largest stress over the strength (-inf: never evaluated; 1: the line broke)."""
+    time: float = math.nan
+    """s, when (the first break's instant once it broke)."""
+
+    @property
+    def seen(self) -> bool:
+        return self.ratio > -math.inf
+
+    def broke(self, time: float) -> None:
+        """The line broke at ``time`` (s): its stress reached the strength there."""
+        if self.ratio < 1.0:
+            self.ratio, self.time = 1.0, time
+
+
+def peak_watched(watch: ConditionTrigger, peak: StrengthPeak) -> ConditionTrigger:
+    """``watch`` with its values below the strength kept in ``peak`` when they are its largest."""
+    condition = watch.condition
+
+    def watched(state: Any) -> float:
+        value = condition(state)
+        if value < 0.0 and value + 1.0 > peak.ratio:  # at or past 0: a crossing, located and applied as a break
+            peak.ratio, peak.time = value + 1.0, float(state.time)
+        return value
+
+    return ConditionTrigger(watched, watch.direction, watch.after)

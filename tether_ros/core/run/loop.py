@@ -22,7 +22,7 @@ from tether_ros.core.records.controls import Controls
 from tether_ros.core.records.outputs import TetherOutputs
 from tether_ros.core.records.reports import EventReport
 from tether_ros.core.records.start import StartingMotion
-from tether_ros.core.run.breaking import BreakingPlant, break_id
+from tether_ros.core.run.breaking import BreakingPlant, StrengthPeak, break_id, peak_watched
 from tether_ros.core.run.control import ControllerConfig
 from tether_ros.core.run.feedback import ControlInputs
 from tether_ros.core.run.integrator import Stepper, StepStatus
@@ -162,6 +162,10 @@ class Run:
     """s, when the event groups whose shape burst is not over yet were applied."""
     breaks: int = 0
     """Breaks of the line at its strength so far (``core/run/breaking.py``)."""
+    strength_peak: StrengthPeak = field(default_factory=StrengthPeak)
+    """The largest stress over strength the plants' strength watches have seen (never seen: no watch)."""
+    _watched: tuple[ConditionTrigger, ConditionTrigger] | None = field(default=None, init=False, repr=False)
+    """The present plant's watch and its :func:`~tether_ros.core.run.breaking.peak_watched` trigger."""
     _stepper: Stepper[Any] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -173,11 +177,16 @@ class Run:
             self.schedule(self.setup.events)
 
     def _strength_watch(self) -> ConditionTrigger | None:
-        """The plant's watch for a break at its strength, if it has one (the same object while the plant is)."""
+        """The plant's watch for a break at its strength, if it has one, keeping its values' peak in
+        :attr:`strength_peak` (the same object while the plant is: a carried leg goes on with it)."""
         # getattr, not isinstance with the runtime-checkable BreakingPlant: that costs 10 to 35 us a control step
         strength_watch = getattr(self.plant, "strength_watch", None)
         watch: ConditionTrigger | None = None if strength_watch is None else strength_watch()
-        return watch
+        if watch is None:
+            return None
+        if self._watched is None or self._watched[0] is not watch:
+            self._watched = (watch, peak_watched(watch, self.strength_peak))
+        return self._watched[1]
 
     def schedule(self, groups: Sequence[EventGroup]) -> None:
         """Schedule event groups; one with the id of a pending group joins it (keeping its trigger).
@@ -263,6 +272,7 @@ class Run:
                 assert isinstance(self.plant, BreakingPlant)
                 group = EventGroup(break_id(self.breaks), watch, tuple(self.plant.strength_breaks(self.state)))
                 self.breaks += 1
+                self.strength_peak.broke(self.state.time)
             else:
                 group = next(group for group in self.pending if group.trigger is result.trigger)
                 self.pending.remove(group)
