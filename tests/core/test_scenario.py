@@ -21,7 +21,7 @@ from tether_ros.core.scenario.schema import (
     read_yaml,
     scenario_to_yaml,
 )
-from tether_ros.core.scenario.sections import CORE_KEYS, scenario_key
+from tether_ros.core.scenario.sections import CORE_KEYS, InitialState, scenario_key
 
 SCENARIOS_DIR = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -146,6 +146,8 @@ def test_a_core_parameter_name_is_translated_to_its_scenario_key_by_the_one_tabl
     assert scenario_key("tether.strength") == "tether.taper.strength"
     assert scenario_key("initial_state.z") == "initial_state.coordinates.z"
     assert scenario_key("state.z_dot") == "initial_state.coordinates.z_dot"
+    assert scenario_key("initial_state.z", "com_orbit") == "initial_state.com_orbit.z"
+    assert scenario_key("state.z_dot", "com_orbit") == "initial_state.com_orbit.z_dot"
     assert scenario_key("facility.radius") == "facility.radius"
     assert scenario_key("tether.half_length") == "tether.half_length"
     assert scenario_key("limits") == "limits"
@@ -160,12 +162,18 @@ def _sections_of(annotation: Any) -> list[type[BaseModel]]:
 
 
 def test_every_key_of_the_table_is_a_key_of_the_schema() -> None:
-    for _, key in CORE_KEYS:
-        sections: list[type[BaseModel]] = [Scenario]
-        *parents, last = key.rstrip(".").split(".")
-        for part in parents:
-            sections = [found for section in sections for found in _sections_of(section.model_fields[part].annotation)]
-        assert any(last in section.model_fields for section in sections), key
+    forms = list(InitialState.model_fields)
+    for _, template in CORE_KEYS:
+        for key in {template.format(form=form) for form in forms}:
+            _assert_a_schema_key(key)
+
+
+def _assert_a_schema_key(key: str) -> None:
+    sections: list[type[BaseModel]] = [Scenario]
+    *parents, last = key.rstrip(".").split(".")
+    for part in parents:
+        sections = [found for section in sections for found in _sections_of(section.model_fields[part].annotation)]
+    assert any(last in section.model_fields for section in sections), key
 
 
 def test_a_missing_physical_quantity_is_named() -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from functools import partial
 from typing import Any, TypeVar
 
 import numpy as np
@@ -129,6 +130,8 @@ def build_initial_state(scenario: schema.Scenario, configuration: Configuration)
         orbit.psi,
         spin_rate=spin_rate,
         psi_dot=psi_dot,
+        z=orbit.z,
+        z_dot=orbit.z_dot,
     )
 
 
@@ -175,27 +178,27 @@ def build_run(scenario: schema.Scenario, source: str = "<scenario>") -> RunSetup
     Raises :class:`~tether_ros.core.scenario.schema.ScenarioError` naming the key, whatever the core refuses, so
     that a caller validates a scenario completely by loading it and building its run.
     """
-    configuration = _built(source, "facility, tether, ends", lambda: build_configuration(scenario))
-    rigid_state = _built(source, "initial_state", lambda: build_initial_state(scenario, configuration))
-    start = _built(source, "initial_state", lambda: starting_motion(configuration, rigid_state))
-    plant, plant_state = _built(source, "tether", lambda: build_plant(scenario, configuration, start))
-    _built(source, "events", lambda: check_event_kinds(scenario, plant))
+    built = partial(_built, source, state_form=scenario.initial_state.form)
+    configuration = built("facility, tether, ends", lambda: build_configuration(scenario))
+    rigid_state = built("initial_state", lambda: build_initial_state(scenario, configuration))
+    start = built("initial_state", lambda: starting_motion(configuration, rigid_state))
+    plant, plant_state = built("tether", lambda: build_plant(scenario, configuration, start))
+    built("events", lambda: check_event_kinds(scenario, plant))
     integrator = scenario.integrator
     setup = RunSetup(
         configuration=configuration,
         start=start,
         plant=plant,
         plant_state=plant_state,
-        integrator=_built(
-            source,
+        integrator=built(
             "integrator",
             lambda: _integrator_settings(integrator, plant),
         ),
-        controller=_built(source, "controller", lambda: build_controller(scenario)),
+        controller=built("controller", lambda: build_controller(scenario)),
         settings=build_settings(scenario),
-        events=tuple(_built(source, "events", lambda: event_groups(scenario.events))),
+        events=tuple(built("events", lambda: event_groups(scenario.events))),
     )
-    _built(source, "initial_state", lambda: check_model_bounds(setup, rigid_state))
+    built("initial_state", lambda: check_model_bounds(setup, rigid_state))
     return setup
 
 
@@ -212,14 +215,15 @@ def _integrator_settings(integrator: sections.Integrator, plant: Plant[Any]) -> 
     return settings
 
 
-def _built(source: str, section: str, build: Callable[[], _Built]) -> _Built:
-    """``build()``, with what the core raises turned into a ScenarioError naming the key (or the section)."""
+def _built(source: str, section: str, build: Callable[[], _Built], *, state_form: str) -> _Built:
+    """``build()``, with what the core raises turned into a ScenarioError naming the key (or the section; a
+    state's coordinate under the ``initial_state`` form the scenario uses, ``state_form``)."""
     try:
         return build()
     except BoundError as error:
         raise schema.ScenarioError(f"{source}: {error.key}: {error}") from None
     except BUILD_ERRORS as error:
-        key = sections.scenario_key(error.parameter) if isinstance(error, ParameterError) else section
+        key = sections.scenario_key(error.parameter, state_form) if isinstance(error, ParameterError) else section
         raise schema.ScenarioError(f"{source}: {key}: {error}") from None
 
 

@@ -159,8 +159,7 @@ class Scenario(Section):
                     raise KeyedValueError(
                         f"{event_key(event.id)}.{key}", f"differs from {first.id!r} in the same group {event.group!r}"
                     )
-        coordinates = self.initial_state.coordinates
-        z = coordinates.z if coordinates is not None else 0.0  # the com_orbit form starts at the middle
+        z = self.initial_state.start_z
         tips = (self.tether.half_length, -self.tether.half_length)
         bodies = (self.ends.end1.core(), self.ends.end2.core())
         cuts = registry.MODELS[self.tether.model].cut_rule(self.tether)

@@ -105,23 +105,24 @@ CORE_KEYS: tuple[tuple[str, str], ...] = (
     ("tether.strength", "tether.taper.strength"),
     ("tether.design_tip_speed", "tether.taper.design_tip_speed"),
     ("tether.design_tip_mass", "tether.taper.design_tip_mass"),
-    ("initial_state.", "initial_state.coordinates."),
-    ("state.", "initial_state.coordinates."),
+    ("initial_state.", "initial_state.{form}."),
+    ("state.", "initial_state.{form}."),
 )
 """The core's parameter names that differ from the scenario's keys, and the keys (a name ending in a dot
 maps every name below it): the one table from the names in a core refusal to what a scenario author edits.
 The core names a state's coordinate (``state.z_dot``, the lumped model's ``initial_state.z``), which a
-scenario gives under ``initial_state.coordinates`` (its ``com_orbit`` form has none of its own); an end
-body's names (``end_body.radius``) are within ``ends.end1`` or ``ends.end2``, whose section reports them."""
+scenario gives under the form of ``initial_state`` it uses (``{form}``: ``coordinates`` or ``com_orbit``); an
+end body's names (``end_body.radius``) are within ``ends.end1`` or ``ends.end2``, whose section reports them."""
 
 
-def scenario_key(parameter: str) -> str:
-    """The scenario key of a core parameter name (:data:`CORE_KEYS`; any other name is the key itself)."""
+def scenario_key(parameter: str, state_form: str = "coordinates") -> str:
+    """The scenario key of a core parameter name (:data:`CORE_KEYS`; any other name is the key itself), a
+    state's coordinate under ``initial_state.<state_form>``."""
     for name, key in CORE_KEYS:
         if name.endswith(".") and parameter.startswith(name):
-            return key + parameter.removeprefix(name)
+            return key.format(form=state_form) + parameter.removeprefix(name)
         if parameter == name:
-            return key
+            return key.format(form=state_form)
     return parameter
 
 
@@ -315,6 +316,9 @@ class ComOrbit(Section):
     psi: Angle = 0.0
     spin_rate: Rate | None = None
     psi_dot: Rate | None = None
+    z: Offset = 0.0
+    """m; the facility's place along the tether, as in :class:`Coordinates` (the centre of mass stays on the conic)."""
+    z_dot: Speed = 0.0
 
     @model_validator(mode="after")
     def _consistent(self) -> ComOrbit:
@@ -344,6 +348,18 @@ class InitialState(Section):
         if (self.coordinates is None) == (self.com_orbit is None):
             raise ValueError("give exactly one of coordinates and com_orbit")
         return self
+
+    @property
+    def form(self) -> str:
+        """The form given, ``coordinates`` or ``com_orbit``: the key a core refusal of a coordinate is under."""
+        return "coordinates" if self.coordinates is not None else "com_orbit"
+
+    @property
+    def start_z(self) -> float:
+        """m, the facility's place along the tether at the start, in either form."""
+        form = self.coordinates if self.coordinates is not None else self.com_orbit
+        assert form is not None  # _one_form
+        return form.z
 
 
 class SpinRateGains(Section):
