@@ -24,6 +24,9 @@ from tether_ros.runner.headless import run_headless
 from tests.bags.helpers import REPO_ROOT
 from tests.core.cases import cartmell_config, s4_state
 
+CIRCULAR_START = {"r": EARTH_RADIUS_M + 295_000.0, "theta_dot": 0.0011581465974186149, "z": -9841.5}
+"""v6_tss1r_cut's tether hanging with the Shuttle at 295 km circular (the rate: hanging_orbit_rate)."""
+
 
 @pytest.fixture(scope="module")
 def tss1r_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
@@ -38,9 +41,9 @@ def test_the_summary_says_what_was_cut_when_where_and_the_debris_perigee_against
     assert "mass   -679.50 kg" in text
     assert (
         "cut off at t = 0.000 s: the 19,695.0 m beyond u = 0 of end 1's sub-span with its 518.0 kg end body, "
-        "turning at 0.0011581 rad/s" in text
+        "turning at 0.0011568 rad/s" in text
     )
-    assert "its perigee 312.4 km above the surface" in text
+    assert "its perigee 316.2 km above the surface" in text
 
 
 def test_the_summary_s_cuts_say_what_broke_when_what_flew_off_and_how_the_rest_flies_on(tss1r_bag: Path) -> None:
@@ -48,18 +51,18 @@ def test_the_summary_s_cuts_say_what_broke_when_what_flew_off_and_how_the_rest_f
     assert (
         "  cuts of the tether:\n"
         "    t = 0.000 s  break: cut end 1's sub-span at u = 0; cut off: break (679.5 kg from end 1, its perigee "
-        "312.4 km above the surface)\n"
-        "      the rest flies on: its centre of mass's perigee 294.4 km above the surface, apogee 295.0 km above the "
+        "316.2 km above the surface)\n"
+        "      the rest flies on: its centre of mass's perigee 290.3 km above the surface, apogee 298.9 km above the "
         "surface\n"
         "    debris: 1 piece; 1 with the perigee above the surface, 0 below it (they return to Earth)\n"
     ) in text
 
 
 def _cut_variant(tmp_path: Path, name: str, **changes: Any) -> Path:
-    """A bag of v6_tss1r_cut changed by ``changes``: top-level keys, but ``tether`` and ``coordinates`` (the
-    initial state's) update those sections."""
+    """A bag of v6_tss1r_cut changed by ``changes``: top-level keys, but ``tether`` and ``coordinates`` update
+    the tether and :data:`CIRCULAR_START`, the initial state's."""
     document = yaml.safe_load((REPO_ROOT / "scenarios" / "v6_tss1r_cut.yaml").read_text(encoding="utf-8"))
-    document["initial_state"]["coordinates"].update(changes.pop("coordinates", {}))
+    document["initial_state"] = {"coordinates": {**CIRCULAR_START, **changes.pop("coordinates", {})}}
     document["tether"].update(changes.pop("tether", {}))
     document.update(name=name, **changes)
     scenario_path = tmp_path / f"{name}.yaml"

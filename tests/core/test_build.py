@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -46,6 +47,17 @@ def test_the_sun_case_starts_at_perigee_of_the_published_orbit_with_the_publishe
     assert outputs.com_orbit.apogee_radius == pytest.approx(1.036e7, rel=1e-12)
     assert outputs.spin_rate == pytest.approx(0.2307959, abs=1e-7)
     assert outputs.end1_mass == pytest.approx(200.0, rel=1e-15)
+
+
+def test_a_start_given_by_its_orbit_with_the_facility_off_the_middle_keeps_the_centre_of_mass_on_that_orbit() -> None:
+    """V6 starts this way: the satellite 19,695 m above the Shuttle at the apogee of a 291 x 299 km orbit."""
+    setup = build_run(load_scenario(Path("scenarios/v6_tss1r_cut.yaml")))
+    assert setup.start.z == pytest.approx(-9841.5, rel=1e-15)
+    outputs = derived_outputs(setup.configuration, motion_state(setup.start), Controls())
+    assert outputs.com_orbit.perigee_radius == pytest.approx(6_669_137.0, rel=1e-12)
+    assert outputs.com_orbit.apogee_radius == pytest.approx(6_677_137.0, rel=1e-12)
+    # At the apogee: the centre of mass at the apogee radius, the facility below it by the centre's offset.
+    assert outputs.com_orbit.true_anomaly == pytest.approx(math.pi, abs=1e-9)
 
 
 @pytest.mark.parametrize(
@@ -143,3 +155,14 @@ def test_a_lumped_tether_whose_facility_starts_off_its_middle_is_refused_naming_
     with pytest.raises(ScenarioError) as caught:
         build_run(parse_scenario(document), "case.yaml")
     assert str(caught.value).startswith("case.yaml: initial_state.coordinates.z: initial_state.z = 100.0: must be 0")
+
+
+def test_a_lumped_tether_given_its_orbit_with_the_facility_off_its_middle_is_refused_naming_that_form_s_key() -> None:
+    from tests.lumped_scenario import small_lumped_scenario
+
+    scenario = small_lumped_scenario()
+    document = scenario.model_dump(mode="json")
+    document["initial_state"] = {"com_orbit": {"perigee_radius": 6.9e6, "eccentricity": 0.01, "z": 100.0}}
+    with pytest.raises(ScenarioError) as caught:
+        build_run(parse_scenario(document), "case.yaml")
+    assert str(caught.value).startswith("case.yaml: initial_state.com_orbit.z: initial_state.z = 100.0: must be 0")
