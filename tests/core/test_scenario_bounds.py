@@ -74,6 +74,8 @@ HOSTILE_CASES = [
     ("s1_hanging", "initial_state.coordinates.theta_dot", 0.0, "initial_state"),
     ("s1_hanging", "initial_state.coordinates.z", 60_000.0, "initial_state.coordinates.z"),
     ("s6_loss_circular_50", "initial_state.coordinates.z", 30_000.0, "initial_state.coordinates.z"),
+    ("v6_tss1r_cut", "initial_state.com_orbit.z", 60_000.0, "initial_state.com_orbit.z"),
+    ("v6_tss1r_cut", "initial_state.com_orbit.z", -9_853.5, "initial_state.com_orbit.z"),
     ("s1_hanging", "initial_state.coordinates.z_dot", -1.0, "initial_state.coordinates.z_dot"),
     ("s1_hanging", "initial_state.coordinates.beta", 1e6, "initial_state.coordinates.beta"),
     ("s1_hanging", "control_step", 1e-12, "control_step"),

@@ -206,17 +206,16 @@ class Scenario(Section):
     def _check_initial_position(self) -> None:
         """The facility on the tether and within its end stops; the whole tether above the Earth's surface."""
         half_length = self.tether.half_length
-        coordinates, orbit = self.initial_state.coordinates, self.initial_state.com_orbit
+        initial = self.initial_state
+        z, z_key, z_max = initial.start_z, f"initial_state.{initial.form}.z", self.actuators.z_max
+        if not abs(z) < half_length:
+            raise KeyedValueError(z_key, f"{z} m is off the tether (half_length {half_length} m)")
+        if z_max is not None and not abs(z) <= z_max:
+            raise KeyedValueError(z_key, f"{z} m is beyond actuators.z_max")
+        # The rates of what the model holds fixed (z without the axial drive, beta without an outrigger) are the
+        # core's rule: the plant's layout refuses them (build_run).
+        coordinates, orbit = initial.coordinates, initial.com_orbit
         if coordinates is not None:
-            z_max = self.actuators.z_max
-            if not abs(coordinates.z) < half_length:
-                raise KeyedValueError(
-                    "initial_state.coordinates.z", f"{coordinates.z} m is off the tether (half_length {half_length} m)"
-                )
-            if z_max is not None and not abs(coordinates.z) <= z_max:
-                raise KeyedValueError("initial_state.coordinates.z", f"{coordinates.z} m is beyond actuators.z_max")
-            # The rates of what the model holds fixed (z without the axial drive, beta without an outrigger)
-            # are the core's rule: the plant's layout refuses them (build_run).
             key, lowest = "initial_state.coordinates.r", coordinates.r
         else:
             assert orbit is not None  # InitialState requires one of the two forms
