@@ -75,4 +75,4 @@ def test_its_first_case_runs_and_reports_its_peak_stress_and_the_fraction_broken
     broken = int(row["line_broke"])
     summary = outcome.summary.read_text(encoding="utf-8")
     assert f"| `line_broke` | 1 | {broken} | {broken:.1%} |" in summary
-    assert f"- the line breaks at its fibre's strength (5.8 GPa): {broken} of 1 completed cases" in summary
+    assert f"- the line breaks at its fibre's strength (5.8 GPa): {broken} of 1 cases with a result" in summary

@@ -35,7 +35,7 @@ INITIAL_PERIGEE_M = 6.728e6
 FAR_M = 1.0e10
 """Far beyond any bound orbit here: 26 times the Moon's distance."""
 P2 = "throw.end2"
-FRACTION_LINE = re.compile(r"- (?P<name>.+): (?P<inside>\d+) of (?P<of>\d+) completed cases \((?P<share>[\d.]+)%\)")
+FRACTION_LINE = re.compile(r"- (?P<name>.+): (?P<inside>\d+) of (?P<of>\d+) cases with a result \((?P<share>[\d.]+)%\)")
 
 
 def _shortened_copy(directory: Path) -> Path:

@@ -185,7 +185,7 @@ def summary_markdown(table: pd.DataFrame, sweep: LoadedSweep, shape: Shape, tota
             inside = int(((values >= fraction.min) & (values <= fraction.max)).sum())
             share = inside / len(completed) if len(completed) else float("nan")
             lines.append(
-                f"- {fraction.name}: {inside} of {len(completed)} completed cases ({share:.1%}) have "
+                f"- {fraction.name}: {inside} of {len(completed)} cases with a result ({share:.1%}) have "
                 f"`{fraction.column}` in [{fraction.min:.6g}, {fraction.max:.6g}] {unit_of(fraction.column)}".rstrip()
             )
     wall = table["wall_s"].astype(float) if len(table) else pd.Series(dtype=float)

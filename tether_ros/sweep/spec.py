@@ -243,7 +243,8 @@ class Parameter(_Strict):
 
 
 class Fraction(_Strict):
-    """Reported in summary.md: the fraction of completed cases whose ``column`` lies in [min, max]."""
+    """Reported in summary.md: the fraction of the cases with a result (any status but ``error``) whose
+    ``column`` lies in [min, max]."""
 
     name: Annotated[str, Field(min_length=1)]
     column: Annotated[str, Field(min_length=1)]
