@@ -17,7 +17,8 @@
 # the whole carry, and its modes come back into phase: at 60 mrad the stress reaches 5.91 GPa at 4,554 s, past
 # the first 200 s's 5.67, and at 75 mrad the recoil after the throws reaches 6.00 GPa at 8,535 s. A case takes
 # 12 to 33 s on a loaded 2-core machine (the strength watch is evaluated at every solver step: 5 to 7 s
-# without it), and one whose line breaks 75 to 112 s (its pieces flown on, the rest breaking again).
+# without it), and one whose line breaks 75 to 112 s (its pieces flown on, the rest breaking again). Since
+# the watch reads the integrator's vector (docs/sweeps.md), an intact case costs what it does without it.
 #
 # The result: line_broke (summary.md's flags and the fraction below), each case's largest stress over the
 # strength (peak_stress_ratio; peak_stress in Pa and its time peak_stress_time, as the solver's steps saw them:

@@ -41,4 +41,4 @@ def test_every_kinematic_trigger_reads_from_the_vector_what_it_reads_from_the_st
             on_vector = vector_condition(trigger, lumped)
             assert on_vector is not None
             condition, _ = trigger_condition(trigger, lumped)
-            assert on_vector(vector) == condition(lumped.layout.unpack(state.time, vector))
+            assert on_vector(state.time, vector) == condition(lumped.layout.unpack(state.time, vector))

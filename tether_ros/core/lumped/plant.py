@@ -35,7 +35,7 @@ from tether_ros.core.lumped.outputs import (
 )
 from tether_ros.core.lumped.settings import LumpedKernels, LumpedParameterError, LumpedSettings
 from tether_ros.core.lumped.shape import TetherShapeRecord, tether_shape
-from tether_ros.core.lumped.strength import break_at, overstress, weakest
+from tether_ros.core.lumped.strength import LargestStress, VectorStress, break_at, strength_watch, weakest
 from tether_ros.core.physics.event_specs import PayloadEvent, handler_of, kinds_of
 from tether_ros.core.physics.model import Configuration
 from tether_ros.core.records.arrays import FloatArray
@@ -228,7 +228,11 @@ class LumpedPlant:
         strength = self.settings.breaking_stress
         if strength is None:
             return None
-        return ConditionTrigger(lambda state: overstress(self, state, strength), direction=1)
+        if self.kernels is LumpedKernels.PYTHON:
+            largest: LargestStress = VectorStress(self.chain, self.layout)
+        else:
+            largest = compiled_kernels().CompiledStress(self._kernel_data, self.chain.segment_areas)
+        return strength_watch(self, strength, largest)
 
     def strength_watch(self) -> ConditionTrigger | None:
         """The tether's largest stress reaching ``settings.breaking_stress`` (``core/run/breaking.py``)."""

@@ -3,7 +3,7 @@
 numba compiles a kernel for the types of the arguments it is first called with (an array's dtype, dimensions,
 layout and whether it is read-only), then caches that signature on disk (docs/performance.md). A run calls the
 kernels through its plant (the right-hand side, the Jacobian, dense or sparse, and the per-step sums, of an
-initial state and of the integrator's states; on DOP853 the compiled DOP853's initial step, step and dense output),
+initial state and of the integrator's states, and the strength watch's largest stress of the integrator's vectors; on DOP853 the compiled DOP853's initial step, step and dense output),
 with the arrays the plant builds; this module makes the same calls on small plants of every motor reaction, so
 that a run after it loads every kernel from the cache (``tests/core/lumped/compiled/test_prewarm.py`` checks a run
 compiles nothing). Imports numba.
@@ -50,6 +50,8 @@ SEGMENTS = (1, 20)
 """A sub-span's segments in the plants compiled on: a dense Jacobian, and a sparse one (a vector above
 ``jacobian.DENSE_UP_TO`` components)."""
 TORQUE_NM = 1.0
+BREAKING_STRESS_PA = 1.0e12
+"""Pa, far above the plants' stress: their strength watch is evaluated (its kernel compiled), never reached."""
 DOP853 = IntegratorSettings(method="DOP853")
 DENSE_SAMPLE_S = 1e-9
 """s, inside the first step of a DOP853 leg from t = 0: reaching it takes a step and evaluates its dense output."""
@@ -93,7 +95,8 @@ def prewarm() -> int:
     flown = 0
     for reaction in MotorReaction:
         for segments in SEGMENTS:
-            plant = LumpedPlant.of(configuration(reaction), LumpedSettings(segments, MODULUS_PA))
+            settings = LumpedSettings(segments, MODULUS_PA, breaking_stress=BREAKING_STRESS_PA)
+            plant = LumpedPlant.of(configuration(reaction), settings)
             state = plant.initial_state(hanging_start())
             vector = plant.layout.pack(state)
             plant.equations(controls, state)(0.0, vector)
@@ -101,6 +104,10 @@ def prewarm() -> int:
             plant.outputs(state, controls)
             plant.outputs(plant.layout.unpack(1.0, vector), controls)
             Leg(plant, state, controls, DOP853, 1.0).reach(DENSE_SAMPLE_S)  # the compiled DOP853's kernels
+            watch = plant.strength_watch()
+            assert watch is not None
+            # the strength watch of its vectors (a step across the watch's arming hands the leg back: no sample)
+            Leg(plant, state, controls, DOP853, 1.0, triggers=[watch]).reach(DENSE_SAMPLE_S)
             flown += 1
     return flown
 

@@ -6,19 +6,26 @@ facility; a free chain's are not watched) as a root trigger, rising through 0: t
 instant to rounding like any trigger's (``core/run/integrator.py``), and there the segment with the largest
 stress breaks, a ``sever`` at its end and place (``at`` the middle of that segment along what is left of its
 sub-span), reported with the run's id for a break (``core/run/breaking.py``).
+
+The driver evaluates the watch at every solver step, so it reads the stress straight from the integrator's
+vector (``ConditionTrigger.on_vector``): with the Python kernels :class:`VectorStress`, with the compiled ones
+``compiled.stress``, each the tensions of the plant's ``point_sums`` of the unpacked state, to the bit.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from tether_ros.core.lumped.chain import Chain
 from tether_ros.core.lumped.cut_rule import cut_segment
-from tether_ros.core.lumped.layout import LumpedState
+from tether_ros.core.lumped.forces import segments
+from tether_ros.core.lumped.layout import LumpedLayout, LumpedState
 from tether_ros.core.physics.event_specs import Sever
 from tether_ros.core.records.arrays import FloatArray
+from tether_ros.core.run.triggers import ConditionTrigger
 
 if TYPE_CHECKING:
     from tether_ros.core.lumped.plant import LumpedPlant
@@ -34,6 +41,36 @@ def stresses(chain: Chain, tensions: FloatArray) -> FloatArray:
 def overstress(plant: LumpedPlant, state: LumpedState, strength: float) -> float:
     """1, the tether's largest stress over ``strength``, less 1: its root is the break."""
     return float(np.max(stresses(plant.chain, plant.point_sums(state).tensions))) / strength - 1.0
+
+
+LargestStress = Callable[[FloatArray], float]
+"""Pa, the tether's largest stress in the state an integrator's vector holds."""
+
+
+class VectorStress:
+    """The tether's largest stress in the state a vector of ``layout`` holds, without unpacking it: the offsets
+    ``LumpedLayout.unpack`` gives, through the Python kernels' ``forces.segments`` (as ``outputs.point_sums``)."""
+
+    def __init__(self, chain: Chain, layout: LumpedLayout) -> None:
+        indices = layout.kernel_indices
+        self._chain = chain
+        self._positions, self._velocities = indices.positions, indices.velocities
+        self._facility = layout.segments_per_span
+
+    def __call__(self, vector: FloatArray) -> float:
+        offsets, rates = vector[self._positions], vector[self._velocities]  # fancy indexing: copies
+        offsets[self._facility] = 0.0
+        rates[self._facility] = 0.0
+        return float(np.max(stresses(self._chain, segments(self._chain, offsets, rates).tensions)))
+
+
+def strength_watch(plant: LumpedPlant, strength: float, largest: LargestStress) -> ConditionTrigger:
+    """The trigger of a break at ``strength``: :func:`overstress` rising through 0, of the state and, with
+    ``largest`` (the plant's kernels'), of the integrator's vector."""
+    return ConditionTrigger(
+        lambda state: overstress(plant, state, strength), direction=1,
+        on_vector=lambda _time, vector: largest(vector) / strength - 1.0,
+    )  # fmt: skip
 
 
 def weakest(plant: LumpedPlant, state: LumpedState) -> tuple[int, float]:

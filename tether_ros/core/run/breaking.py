@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
 from tether_ros.core.physics.event_specs import PayloadEvent
+from tether_ros.core.records.arrays import FloatArray
 from tether_ros.core.run.triggers import ConditionTrigger
 
 STRENGTH_BREAK_ID = "strength_break"
@@ -28,7 +29,8 @@ class BreakingPlant(Protocol):
 
     def strength_watch(self) -> ConditionTrigger | None:
         """The trigger whose root is a break (the same object for the plant's life), or None: it does not break.
-        Its condition is the line's largest stress over its strength, less 1 (:class:`StrengthPeak` reads it)."""
+        Its condition is the line's largest stress over its strength, less 1 (:class:`StrengthPeak` reads it), of
+        the state and, where the plant reads it from the integrator's vector, of that too (``on_vector``)."""
         ...
 
     def strength_breaks(self, state: Any) -> Sequence[PayloadEvent]:
@@ -64,13 +66,20 @@ class StrengthPeak:
 
 
 def peak_watched(watch: ConditionTrigger, peak: StrengthPeak) -> ConditionTrigger:
-    """``watch`` with its values below the strength kept in ``peak`` when they are its largest."""
-    condition = watch.condition
+    """``watch`` with its values below the strength kept in ``peak`` when they are its largest (in either form:
+    of the state, or of the time and the integrator's vector, ``ConditionTrigger.on_vector``)."""
+    condition, on_vector = watch.condition, watch.on_vector
 
-    def watched(state: Any) -> float:
-        value = condition(state)
+    def keep(value: float, time: float) -> float:
         if value < 0.0 and value + 1.0 > peak.ratio:  # at or past 0: a crossing, located and applied as a break
-            peak.ratio, peak.time = value + 1.0, float(state.time)
+            peak.ratio, peak.time = value + 1.0, float(time)
         return value
 
-    return ConditionTrigger(watched, watch.direction, watch.after)
+    def watched(state: Any) -> float:
+        return keep(condition(state), state.time)
+
+    def watched_vector(time: float, vector: FloatArray) -> float:
+        assert on_vector is not None
+        return keep(on_vector(time, vector), time)
+
+    return ConditionTrigger(watched, watch.direction, watch.after, None if on_vector is None else watched_vector)

@@ -321,7 +321,7 @@ def _trigger_function(
 ) -> EventFunction:
     on_vector = vector_condition(trigger, plant)
     if on_vector is not None:  # no state built at every solver step (a lumped state's unpacking is 20 % of a run)
-        return lambda _t, y: on_vector(y)
+        return on_vector
     condition, _ = trigger_condition(trigger, plant)
     return lambda t, y: condition(layout.unpack(t, y, held))
 

@@ -70,6 +70,11 @@ class AlignmentTrigger:
         require_finite("trigger.after", self.after, ParameterError)
 
 
+StateCondition = Callable[[Any], float]
+VectorCondition = Callable[[float, FloatArray], float]
+"""Of the time and the integrator's vector (the plant's layout), as the driver evaluates a trigger."""
+
+
 @dataclass(frozen=True)
 class ConditionTrigger:
     """When ``condition(state)`` crosses zero in ``direction`` (+1 rising, -1 falling, 0 either)."""
@@ -78,6 +83,10 @@ class ConditionTrigger:
     """Of the plant's state."""
     direction: int = 0
     after: float = 0.0
+    on_vector: VectorCondition | None = None
+    """The same function of the time and the integrator's vector (the plant's layout), equal to ``condition`` of
+    the state ``layout.unpack`` builds from them to the bit: the driver then builds no state at every solver step
+    (:func:`vector_condition`); None, it does."""
 
     def __post_init__(self) -> None:
         require_finite("trigger.after", self.after, ParameterError)
@@ -120,11 +129,6 @@ def arming_time(trigger: RootTrigger) -> float:
     return trigger.after + ARMING_DELAY_S
 
 
-StateCondition = Callable[[Any], float]
-VectorCondition = Callable[[FloatArray], float]
-"""Of the integrator's vector (a :class:`~tether_ros.core.run.plant.VectorKinematicsPlant`'s layout)."""
-
-
 def trigger_condition(trigger: RootTrigger, plant: Plant[Any]) -> tuple[StateCondition, int]:
     """The function of the plant's state whose root is the trigger, and the crossing direction that counts."""
     if isinstance(trigger, ConditionTrigger):
@@ -133,12 +137,15 @@ def trigger_condition(trigger: RootTrigger, plant: Plant[Any]) -> tuple[StateCon
 
 
 def vector_condition(trigger: RootTrigger, plant: Plant[Any]) -> VectorCondition | None:
-    """:func:`trigger_condition`'s function read from the integrator's vector, equal to it to the bit; None for a
-    :class:`ConditionTrigger` (a function of the state) or a plant that reads no kinematics from its vector."""
-    if isinstance(trigger, ConditionTrigger) or not isinstance(plant, VectorKinematicsPlant):
+    """:func:`trigger_condition`'s function read from the time and the integrator's vector, equal to it to the bit;
+    None for a :class:`ConditionTrigger` without its :attr:`~ConditionTrigger.on_vector` or a kinematic trigger on
+    a plant that reads no kinematics from its vector (:class:`~tether_ros.core.run.plant.VectorKinematicsPlant`)."""
+    if isinstance(trigger, ConditionTrigger):
+        return trigger.on_vector
+    if not isinstance(plant, VectorKinematicsPlant):
         return None
     condition, _ = _kinematic_condition(trigger, plant.tether_angle_of, plant.com_of)
-    return condition
+    return lambda _time, vector: condition(vector)
 
 
 def _kinematic_condition(

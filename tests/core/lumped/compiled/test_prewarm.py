@@ -2,8 +2,9 @@
 
 The prewarm runs in one fresh interpreter with its own ``NUMBA_CACHE_DIR``; then, in another, shipped lumped
 scenarios run through the command line (a capture and a release on DOP853, the stiff one on Radau with the
-Jacobian, and one on CVODE_BDF with its band solver), and every top-level kernel's numba statistics must show
-cache hits and no miss (a miss is a compilation: a signature the prewarm did not cache).
+Jacobian, one on CVODE_BDF with its band solver, and the capture on a line that watches its strength), and every
+top-level kernel's numba statistics must show cache hits and no miss (a miss is a compilation: a signature the
+prewarm did not cache).
 """
 
 from __future__ import annotations
@@ -21,9 +22,11 @@ SCENARIOS = REPOSITORY_ROOT / "scenarios"
 TIMEOUT_S = 900.0
 SHORT_DURATION_S = 30.0
 """Of the Radau and CVODE runs: a few control steps are all the kernels need to be called."""
+NEVER_REACHED_PA = 1.0e12
+"""Pa, the strength of the line whose strength watch the run evaluates at every solver step (never reached)."""
 TOP_LEVEL_KERNELS = (
     "rhs.right_hand_side", "jacobian.jacobian_entries", "sums.point_sums", "dop853_kernels.initial_step",
-    "dop853_kernels.step", "dop853_kernels.dense_polynomial", "dop853_kernels.dense_value",
+    "dop853_kernels.step", "dop853_kernels.dense_polynomial", "dop853_kernels.dense_value", "stress.largest_stress",
 )  # fmt: skip
 
 # Runs the command line in-process on each scenario (argv[1]: a JSON list of [scenario, output]) with its output
@@ -56,12 +59,14 @@ def python(arguments: list[str], cache: Path) -> str:
     return completed.stdout
 
 
-def variant(name: str, directory: Path, **integrator: str) -> Path:
-    """Scenario ``name`` shortened to :data:`SHORT_DURATION_S`, with ``integrator``'s keys replaced."""
+def variant(name: str, directory: Path, tether: dict[str, object] | None = None, **integrator: str) -> Path:
+    """Scenario ``name`` shortened to :data:`SHORT_DURATION_S`, with ``tether``'s and ``integrator``'s keys
+    replaced."""
     document = yaml.safe_load((SCENARIOS / f"{name}.yaml").read_text())
     document["duration"] = SHORT_DURATION_S
+    document["tether"].update(tether or {})
     document["integrator"] = {**document.get("integrator", {}), **integrator}
-    path = directory / f"{name}_{'_'.join(integrator.values())}.yaml"
+    path = directory / f"{name}_{'_'.join([*integrator.values(), *(tether or {})])}.yaml"
     path.write_text(yaml.safe_dump(document))
     return path
 
@@ -74,6 +79,7 @@ def test_a_lumped_run_after_the_prewarm_loads_every_kernel_from_the_cache_and_co
         SCENARIOS / "f7_release_recoil.yaml",
         variant("f5_rigid_limit", tmp_path, method="Radau"),
         variant("f3_spin_stretch", tmp_path, method="CVODE_BDF", linear_solver="band"),
+        variant("f6_capture_shock", tmp_path, {"break_at_strength": True, "strength": NEVER_REACHED_PA}),
     ]
     runs = [[str(scenario), str(tmp_path / f"bag{number}")] for number, scenario in enumerate(scenarios)]
     result = json.loads(python(["-c", PROBE, json.dumps(runs), json.dumps(TOP_LEVEL_KERNELS)], cache).splitlines()[-1])

@@ -15,5 +15,8 @@ from tether_ros.core.lumped.compiled.bound import (
     compiled_solver,
     kernel_data,
 )
+from tether_ros.core.lumped.compiled.stress import CompiledStress
 
-__all__ = ["CompiledEquations", "CompiledJacobian", "compiled_point_sums", "compiled_solver", "kernel_data"]
+__all__ = [
+    "CompiledEquations", "CompiledJacobian", "CompiledStress", "compiled_point_sums", "compiled_solver", "kernel_data",
+]  # fmt: skip

@@ -38,6 +38,17 @@ RESULT_COUNT = 10
 
 
 @kernel
+def stretched_segment(dx: float, dy: float, wx: float, wy: float, stiffness: float, damping: float,
+                      rest_length: float) -> tuple[float, float]:  # fmt: skip
+    """(length, tension) of a segment spanning ``(dx, dy)`` at the rate ``(wx, wy)``, as the Python path's
+    ``forces.segments`` computes them (the root of the squares' sum, not the right-hand side's complex ``abs``):
+    the outputs' tensions and the strength watch's (``compiled.stress``)."""
+    length = math.sqrt(dx**2 + dy**2)
+    _, tension = segment_tension(stiffness, damping, rest_length, length, (dx * wx + dy * wy) / length)
+    return length, tension
+
+
+@kernel
 def point_sums(facility_position: FloatArray, facility_velocity: FloatArray, offsets: FloatArray,
                offset_rates: FloatArray, angles: FloatArray, floats: FloatArray, integers: IntArray,
                point_masses: FloatArray, gravity_masses: FloatArray, total_mass: float, stiffness: FloatArray,
@@ -99,9 +110,7 @@ def point_sums(facility_position: FloatArray, facility_velocity: FloatArray, off
         dy = offsets[segment + 1, 1] - offsets[segment, 1]
         wx = offset_rates[segment + 1, 0] - offset_rates[segment, 0]
         wy = offset_rates[segment + 1, 1] - offset_rates[segment, 1]
-        length = math.sqrt(dx**2 + dy**2)
-        _, tension = segment_tension(stiffness[segment], damping[segment], rest_length, length,
-                                     (dx * wx + dy * wy) / length)  # fmt: skip
+        length, tension = stretched_segment(dx, dy, wx, wy, stiffness[segment], damping[segment], rest_length)
         tensions[segment] = tension
         lengths[segment] = length
         if first <= segment < last:
