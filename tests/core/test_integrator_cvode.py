@@ -8,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from tether_ros.core.enumerations import IntegratorMethod
+from tether_ros.core.enumerations import IntegratorMethod, LinearSolverName
 from tether_ros.core.errors import IntegrationBudgetError, IntegrationFailedError, IntegratorSettingsError
 from tether_ros.core.lumped.layout import LumpedState
 from tether_ros.core.lumped.plant import LumpedPlant
@@ -18,7 +18,7 @@ from tether_ros.core.rigid.plant import RigidPlant
 from tether_ros.core.rigid.state import MotionState, StateLayout
 from tether_ros.core.run.cvode import CvodeSolver
 from tether_ros.core.run.integrator import Stepper, StepStatus, advance
-from tether_ros.core.run.plant import JacobianFunction
+from tether_ros.core.run.plant import IN_PLACE, JacobianFunction, RightHandSide
 from tether_ros.core.run.settings import IntegratorSettings
 from tether_ros.core.run.triggers import AlignmentTrigger, ConditionTrigger, PerigeeTrigger, RootTrigger, TimeTrigger
 
@@ -278,3 +278,40 @@ def test_a_carried_cvode_leg_in_one_call_is_bounded_by_max_steps_and_says_where_
     assert 0.0 < error.value.time < 1000.0
     assert isinstance(error.value.state, MotionState)
     assert error.value.state.time == error.value.time
+
+
+class _Allocating(LumpedPlant):
+    """The lumped plant with its kernels' in-place forms hidden: CVODE calls them on copies of its arrays."""
+
+    def equations(self, controls: Controls, state: LumpedState) -> RightHandSide:
+        equations = super().equations(controls, state)
+        return lambda time, vector: equations(time, vector)
+
+    def jacobian(self, controls: Controls, state: LumpedState) -> JacobianFunction:
+        jacobian = super().jacobian(controls, state)
+        return lambda time, vector: jacobian(time, vector)
+
+
+@pytest.mark.parametrize("linear_solver", ["dense", "band"])
+def test_on_cvode_the_in_place_kernels_give_the_allocating_kernels_run_bit_for_bit_with_the_same_counts(
+    linear_solver: LinearSolverName,
+) -> None:
+    config = small_config()
+    in_place = plant(config, 4, damping_ratio=0.3)
+    allocating = _Allocating(in_place.configuration, in_place.settings)
+    start = lumped_start(in_place, circular_state(config, psi_dot=0.01))
+    assert hasattr(in_place.equations(Controls(), start), IN_PLACE)
+    assert hasattr(in_place.jacobian(Controls(), start), IN_PLACE)
+    settings = IntegratorSettings(method="CVODE_BDF", rtol=1e-9, atol=1e-7, linear_solver=linear_solver)
+    steppers: list[Stepper[LumpedState]] = [Stepper(settings, 5.0, 60.0), Stepper(settings, 5.0, 60.0)]
+    states = [start, start]
+    counts = [[0, 0], [0, 0]]
+    for step in range(1, 13):
+        for which, lumped in enumerate((in_place, allocating)):
+            result = steppers[which].step(lumped, states[which], Controls(motor_torque=100.0), 5.0 * step)
+            states[which] = result.state
+            counts[which][0] += result.nfev
+            counts[which][1] += result.njev
+        assert np.array_equal(in_place.layout.pack(states[0]), in_place.layout.pack(states[1]))
+    assert counts[0] == counts[1]
+    assert counts[0][1] > 0

@@ -3,7 +3,8 @@
 numba compiles a kernel for the types of the arguments it is first called with (an array's dtype, dimensions,
 layout and whether it is read-only), then caches that signature on disk (docs/performance.md). A run calls the
 kernels through its plant (the right-hand side, the Jacobian, dense or sparse, and the per-step sums, of an
-initial state and of the integrator's states; on DOP853 the compiled DOP853's initial step, step and dense output),
+initial state and of the integrator's states; on DOP853 the compiled DOP853's initial step, step and dense output;
+on CVODE the in-place right-hand side and Jacobian on its arrays),
 with the arrays the plant builds; this module makes the same calls on small plants of every motor reaction, so
 that a run after it loads every kernel from the cache (``tests/core/lumped/compiled/test_prewarm.py`` checks a run
 compiles nothing). Imports numba.
@@ -51,6 +52,8 @@ SEGMENTS = (1, 20)
 ``jacobian.DENSE_UP_TO`` components)."""
 TORQUE_NM = 1.0
 DOP853 = IntegratorSettings(method="DOP853")
+CVODE_BDF = IntegratorSettings(method="CVODE_BDF")
+"""Its callbacks give the kernels CVODE's own arrays, the state read-only (a signature of its own)."""
 DENSE_SAMPLE_S = 1e-9
 """s, inside the first step of a DOP853 leg from t = 0: reaching it takes a step and evaluates its dense output."""
 CACHE_PATTERNS = ("*.nbi", "*.nbc")
@@ -101,6 +104,7 @@ def prewarm() -> int:
             plant.outputs(state, controls)
             plant.outputs(plant.layout.unpack(1.0, vector), controls)
             Leg(plant, state, controls, DOP853, 1.0).reach(DENSE_SAMPLE_S)  # the compiled DOP853's kernels
+            Leg(plant, state, controls, CVODE_BDF, 1.0).reach(DENSE_SAMPLE_S)  # in place on CVODE's arrays
             flown += 1
     return flown
 

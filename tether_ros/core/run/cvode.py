@@ -43,6 +43,7 @@ from typing import Any, Literal
 import numpy as np
 
 from tether_ros.core.records.arrays import FloatArray
+from tether_ros.core.run.plant import IN_PLACE, InPlace
 
 CvodeMethod = Literal["BDF", "Adams"]
 LinearSolver = Literal["dense", "band"]
@@ -72,6 +73,8 @@ class CvodeSolver:
     """One CVODE integration from ``t0`` to ``t_bound`` (the arguments of scipy's ``OdeSolver``).
 
     ``jac`` gives ``d f / d y`` (a dense array or a scipy sparse matrix); without it CVODE differences ``fun``.
+    ``into`` is ``fun``'s in-place form (``plant.InPlace``), as is ``jac``'s :data:`~tether_ros.core.run.plant.IN_PLACE`
+    attribute where it has one: CVODE's callbacks then write into its own arrays, with no copy of its state.
     ``band`` is ``(lower, upper)``, the Jacobian's bandwidths, for CVODE's band solver (dense without it).
     ``max_num_steps`` bounds the steps of one :meth:`advance_to` call.
     """
@@ -91,9 +94,12 @@ class CvodeSolver:
         jac: Jacobian | None = None,
         band: tuple[int, int] | None = None,
         max_num_steps: int = STEPS_PER_CALL,
+        into: InPlace | None = None,
     ) -> None:
         self._fun = fun
+        self._into = into
         self._jac = jac
+        self._jac_into: InPlace | None = getattr(jac, IN_PLACE, None)
         self.t = float(t0)
         self.y: FloatArray = np.array(y0, dtype=float)
         self.t_bound = float(t_bound)
@@ -133,7 +139,7 @@ class CvodeSolver:
         os.environ.setdefault(WARNINGS_FILE_VARIABLE, os.devnull)
 
         self._sink = io.StringIO()
-        self._solver = CVODE(self._rhs, **options)
+        self._solver = CVODE(self._rhs if into is None else self._rhs_into, **options)
         result = self._call(self._solver.init_step, self.t, self.y)
         if not result.success:
             self.status = "failed"
@@ -141,6 +147,13 @@ class CvodeSolver:
     def _rhs(self, time: float, y: FloatArray, derivative: FloatArray) -> None:
         # CVODE's y is a read-only view of its own vector: the plant gets a copy it may keep.
         derivative[:] = self._fun(time, np.array(y))
+        if time != self._evaluated_at[1]:
+            self._evaluated_at = (self._evaluated_at[1], time)
+            self.tries += 1
+
+    def _rhs_into(self, time: float, y: FloatArray, derivative: FloatArray) -> None:
+        """:meth:`_rhs` through ``into``, on CVODE's own arrays (it keeps no reference to ``y``)."""
+        self._into(time, y, derivative)  # type: ignore[misc]  # set when this is CVODE's callback
         if time != self._evaluated_at[1]:
             self._evaluated_at = (self._evaluated_at[1], time)
             self.tries += 1
@@ -155,6 +168,9 @@ class CvodeSolver:
 
     def _jacobian(self, time: float, y: FloatArray, _derivative: FloatArray, matrix: FloatArray) -> None:
         assert self._jac is not None  # CVODE calls it only when given
+        if self._jac_into is not None:  # the whole n x n matrix, which sksundae hands to the band solver too
+            self._jac_into(time, y, matrix)
+            return
         jacobian = self._jac(time, np.array(y))
         if not hasattr(jacobian, "tocoo"):
             matrix[:, :] = jacobian

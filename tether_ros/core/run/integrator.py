@@ -49,8 +49,10 @@ from tether_ros.core.records.arrays import FloatArray
 from tether_ros.core.records.controls import Controls
 from tether_ros.core.run.cvode import CvodeSolver
 from tether_ros.core.run.plant import (
+    IN_PLACE,
     BandedPlant,
     EndStop,
+    InPlace,
     JacobianPlant,
     Plant,
     SolverPlant,
@@ -371,9 +373,12 @@ class Leg(Generic[StateT]):
         band = band_of(settings, plant)
         if band is not None:
             options["band"] = band
+        self._equations = plant.equations(controls, state)
+        self._equations_into: InPlace | None = getattr(self._equations, IN_PLACE, None)
         if settings.method in CVODE_METHODS:
             options["max_num_steps"] = settings.max_steps
-        self._equations = plant.equations(controls, state)
+            if self._equations_into is not None:
+                options["into"] = self._evaluate_into
         self._started = False
         self._dense: Callable[[float], FloatArray] | None = None
         self.steps = 0
@@ -401,10 +406,21 @@ class Leg(Generic[StateT]):
         self.budget.evaluate()
         derivative = self._equations(time, vector)
         if not self._started:
-            if not np.all(np.isfinite(derivative)):
-                raise _NoDerivativeError
-            self._started = True
+            self._start(derivative)
         return derivative
+
+    def _evaluate_into(self, time: float, vector: FloatArray, out: FloatArray) -> None:
+        """:meth:`_evaluate` written into ``out`` by the plant's in-place right-hand side (CVODE's callback)."""
+        self.budget.evaluate()
+        self._equations_into(time, vector, out)  # type: ignore[misc]  # given to the solver only when set
+        if not self._started:
+            self._start(out)
+
+    def _start(self, derivative: FloatArray) -> None:
+        """The first evaluation's ``derivative``, which must be finite."""
+        if not np.all(np.isfinite(derivative)):
+            raise _NoDerivativeError
+        self._started = True
 
     def _meter(self, count: int) -> int:
         """A plant's own solver's ``count`` evaluations made without :meth:`_evaluate`, counted against the

@@ -41,7 +41,9 @@ banded in its layout may say so (:class:`BandedPlant`), for CVODE's band solver 
 A plant may read the triggers' kinematics straight from the integrator's vector (:class:`VectorKinematicsPlant`):
 the driver then evaluates the alignment and perigee triggers at every solver step without unpacking a state.
 A plant may bring its own solver for a method (:class:`SolverPlant`): the lumped model's compiled DOP853, which
-steps on its compiled right-hand side without a Python call per evaluation.
+steps on its compiled right-hand side without a Python call per evaluation. Its right-hand side and Jacobian
+functions may have an in-place form (their :data:`IN_PLACE` attribute, an :data:`InPlace`), which CVODE then calls
+on its own arrays: no copy of the state and no array allocated per evaluation.
 """
 
 from __future__ import annotations
@@ -141,6 +143,11 @@ Vectors = tuple[FloatArray, FloatArray]
 RightHandSide = Callable[[float, FloatArray], FloatArray]
 JacobianFunction = Callable[[float, FloatArray], Any]
 """``(t, y) -> d f / d y``: a dense array or a scipy sparse matrix, as scipy's implicit solvers take it."""
+InPlace = Callable[[float, FloatArray, FloatArray], None]
+"""``(t, y, out)``: a right-hand side's ``f(t, y)`` (every component) or a Jacobian's dense ``d f / d y`` (every
+entry) written into ``out``, bit for bit the function's own result; ``y`` (read-only) is neither kept nor written."""
+IN_PLACE = "into"
+"""The attribute naming a right-hand side's or a Jacobian function's :data:`InPlace` form, where it has one."""
 SolverFactory = Callable[..., Any]
 """Called as scipy's ``OdeSolver`` classes are (``fun, t0, y0, t_bound, rtol=, atol=, max_step=, first_step=``)
 with ``evaluations=``, the driver's meter: ``meter(count)`` counts ``count`` right-hand-side evaluations made

@@ -22,8 +22,9 @@ TIMEOUT_S = 900.0
 SHORT_DURATION_S = 30.0
 """Of the Radau and CVODE runs: a few control steps are all the kernels need to be called."""
 TOP_LEVEL_KERNELS = (
-    "rhs.right_hand_side", "jacobian.jacobian_entries", "sums.point_sums", "dop853_kernels.initial_step",
-    "dop853_kernels.step", "dop853_kernels.dense_polynomial", "dop853_kernels.dense_value",
+    "rhs.right_hand_side", "rhs.right_hand_side_packed", "jacobian.jacobian_entries", "sums.point_sums",
+    "dop853_kernels.initial_step", "dop853_kernels.step", "dop853_kernels.dense_polynomial",
+    "dop853_kernels.dense_value",
 )  # fmt: skip
 
 # Runs the command line in-process on each scenario (argv[1]: a JSON list of [scenario, output]) with its output

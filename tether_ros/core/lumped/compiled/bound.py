@@ -15,7 +15,7 @@ from tether_ros.core.lumped.compiled.arithmetic import NUMPY_ABS_FUSED, IntArray
 from tether_ros.core.lumped.compiled.data import F_TOTAL_MASS, KernelData
 from tether_ros.core.lumped.compiled.dop853 import CompiledDop853
 from tether_ros.core.lumped.compiled.jacobian import jacobian_entries
-from tether_ros.core.lumped.compiled.rhs import right_hand_side
+from tether_ros.core.lumped.compiled.rhs import WORK_ROWS, right_hand_side, right_hand_side_packed
 from tether_ros.core.lumped.compiled.sums import (
     R_ANGULAR_MOMENTUM,
     R_CLAMP_ELASTIC,
@@ -58,10 +58,16 @@ class CompiledEquations:
     def __init__(self, data: KernelData, controls: Controls) -> None:
         self.torque = controls.motor_torque
         self._arguments = right_hand_side_arrays(data)
+        self._packed = data.packed
+        self._work = np.empty((WORK_ROWS, data.indices.positions.shape[0]))
 
     def __call__(self, time: float, y: FloatArray) -> FloatArray:
         derivative: FloatArray = right_hand_side(y, self.torque, *self._arguments)
         return derivative
+
+    def into(self, time: float, y: FloatArray, out: FloatArray) -> None:
+        """``self(time, y)`` written into ``out`` (``run.plant.InPlace``): the same kernel, no array allocated."""
+        right_hand_side_packed(self._work, out, y, self.torque, *self._packed)
 
 
 COMPILED_SOLVERS: dict[IntegratorMethod, type[CompiledDop853]] = {"DOP853": CompiledDop853}
@@ -104,6 +110,15 @@ class CompiledJacobian:
         jacobian_entries(np.ascontiguousarray(y, dtype=np.float64), torque, *self._arguments, out, self._dense_places)
         return out.reshape(self._shape)
 
+    def dense_into(self, y: FloatArray, torque: float, matrix: FloatArray) -> None:
+        """:meth:`dense` summed into ``matrix`` (C-contiguous, its shape), zeroed first as :meth:`dense`'s is."""
+        if not matrix.flags.c_contiguous:  # its flat view would be a copy
+            raise ValueError("the Jacobian's matrix must be C-contiguous to be written in place")
+        entries = matrix.reshape(-1)
+        entries.fill(0.0)
+        jacobian_entries(np.ascontiguousarray(y, dtype=np.float64), torque, *self._arguments, entries,
+                         self._dense_places)  # fmt: skip
+
     def matrix(self, y: FloatArray, torque: float) -> scipy.sparse.csc_matrix:
         indices, indptr, slots = self._sparse_pattern
         data = np.zeros(indices.size)
@@ -114,8 +129,22 @@ class CompiledJacobian:
         """As :meth:`LumpedJacobian.bound`: dense up to :data:`DENSE_UP_TO` components, sparse above."""
         torque = controls.motor_torque
         if self._shape[0] <= DENSE_UP_TO:
-            return lambda _time, y: self.dense(y, torque)
+            return DenseJacobian(self, torque)
         return lambda _time, y: self.matrix(y, torque)
+
+
+class DenseJacobian:
+    """:meth:`CompiledJacobian.dense` with the torque held, and its in-place form (``run.plant.InPlace``)."""
+
+    def __init__(self, jacobian: CompiledJacobian, torque: float) -> None:
+        self._jacobian = jacobian
+        self._torque = torque
+
+    def __call__(self, _time: float, y: FloatArray) -> FloatArray:
+        return self._jacobian.dense(y, self._torque)
+
+    def into(self, _time: float, y: FloatArray, out: FloatArray) -> None:
+        self._jacobian.dense_into(y, self._torque, out)
 
 
 def compiled_point_sums(data: KernelData, state: LumpedState) -> PointSums:

@@ -9,6 +9,7 @@ the chain. This module does not import numba.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +40,11 @@ INTEGER_COUNT = 9
 # Positions in KernelIndices.scalars (layout.SCALAR_COMPONENTS).
 S_ROTOR_ANGLE, S_ROTOR_RATE, S_OUTRIGGER_ANGLE, S_OUTRIGGER_RATE = range(4)
 S_THETA, S_CHORD_ANGLE, S_MOTOR_WORK, S_AXIAL_WORK, S_DISSIPATED = range(4, 9)
+# The right-hand side's arrays packed (KernelData.packed): parts of the integer array, then of the float one.
+P_POSITIONS, P_VELOCITIES, P_COORDINATES, P_RATES, P_SCALARS, P_INTEGERS = range(6)
+P_FLOATS, P_INVERSE_MASSES, P_STIFFNESS, P_DAMPING, P_RIGGER_MU_MASSES, P_RIGGER_OFFSETS = range(6)
+PACKED_FLOAT_BOUNDS = 7
+"""Where the float parts' boundaries start in the packed integer array (after the integer parts' seven)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,3 +110,24 @@ class KernelData:
             rigger_offsets,
         )  # fmt: skip
         return cls(layout.kernel_indices, *arrays)
+
+    @cached_property
+    def packed(self) -> tuple[NDArray[np.intp], FloatArray]:
+        """The right-hand side's arrays in one integer array and one float one, each part flattened at the
+        ``P_*`` positions: a kernel called from Python then takes two arguments instead of twelve (numba's
+        dispatcher costs about 0.1 us an argument, half of a call). The integer array starts with the integer
+        parts' boundaries in it, then (from :data:`PACKED_FLOAT_BOUNDS`) the float parts' in the float one."""
+        indices = self.indices
+        integer_parts = (indices.positions, indices.velocities, indices.coordinates, indices.rates, indices.scalars,
+                         self.integers)  # fmt: skip
+        float_parts = (self.floats, self.inverse_masses, self.segment_stiffness, self.segment_damping,
+                       self.rigger_mu_masses, self.rigger_offsets)  # fmt: skip
+        header = len(integer_parts) + 1 + len(float_parts) + 1
+        integer_bounds = header + np.cumsum([0, *(part.size for part in integer_parts)])
+        float_bounds = np.cumsum([0, *(part.size for part in float_parts)])
+        integers = np.concatenate([integer_bounds, float_bounds, *(np.ravel(part) for part in integer_parts)])
+        floats = np.concatenate([np.ravel(part) for part in float_parts])
+        packed = (np.ascontiguousarray(integers, dtype=np.intp), np.ascontiguousarray(floats, dtype=np.float64))
+        for array in packed:
+            array.flags.writeable = False
+        return packed

@@ -38,6 +38,19 @@ from tether_ros.core.lumped.compiled.data import (
     I_REACTION,
     LVLH,
     OUTRIGGER,
+    P_COORDINATES,
+    P_DAMPING,
+    P_FLOATS,
+    P_INTEGERS,
+    P_INVERSE_MASSES,
+    P_POSITIONS,
+    P_RATES,
+    P_RIGGER_MU_MASSES,
+    P_RIGGER_OFFSETS,
+    P_SCALARS,
+    P_STIFFNESS,
+    P_VELOCITIES,
+    PACKED_FLOAT_BOUNDS,
     S_AXIAL_WORK,
     S_CHORD_ANGLE,
     S_DISSIPATED,
@@ -98,6 +111,34 @@ def right_hand_side(y: FloatArray, torque: float, positions: IntArray, velocitie
                          coordinates, rates, scalars, floats, integers, inverse_masses, stiffness, damping,
                          rigger_mu_masses, rigger_offsets)  # fmt: skip
     return derivative
+
+
+@kernel
+def integer_part(integers: IntArray, part: int) -> IntArray:
+    """Part ``part`` (``P_*``) of a packed integer array (``KernelData.packed``), flat."""
+    return integers[integers[part] : integers[part + 1]]
+
+
+@kernel
+def float_part(integers: IntArray, floats: FloatArray, part: int) -> FloatArray:
+    """Part ``part`` (``P_*``) of a packed float array, its boundaries read from the packed integer one."""
+    bound = PACKED_FLOAT_BOUNDS + part
+    return floats[integers[bound] : integers[bound + 1]]
+
+
+@kernel
+def right_hand_side_packed(work: FloatArray, derivative: FloatArray, y: FloatArray, torque: float,
+                           integers: IntArray, floats: FloatArray) -> None:  # fmt: skip
+    """:func:`right_hand_side_into` on its arrays packed in two (``KernelData.packed``): the call from Python
+    (CVODE's, once an evaluation) with six arguments."""
+    right_hand_side_into(
+        work, derivative, y, torque, integer_part(integers, P_POSITIONS).reshape((-1, 2)),
+        integer_part(integers, P_VELOCITIES).reshape((-1, 2)), integer_part(integers, P_COORDINATES),
+        integer_part(integers, P_RATES), integer_part(integers, P_SCALARS), float_part(integers, floats, P_FLOATS),
+        integer_part(integers, P_INTEGERS), float_part(integers, floats, P_INVERSE_MASSES),
+        float_part(integers, floats, P_STIFFNESS), float_part(integers, floats, P_DAMPING),
+        float_part(integers, floats, P_RIGGER_MU_MASSES), float_part(integers, floats, P_RIGGER_OFFSETS),
+    )  # fmt: skip
 
 
 @kernel
