@@ -111,6 +111,17 @@ def test_the_controller_measures_the_tip_radius_as_the_chord_to_end_1_s_tip() ->
     assert inputs.spin_inertia > 2.0 * 100.0 * 5e3**2
 
 
+def test_the_controller_measures_a_state_whose_outputs_were_taken_as_it_measures_a_fresh_one_to_the_bit() -> None:
+    config = small_config(end_masses=(100.0, 50.0))
+    start = lumped_start(plant(config, segments=3), circular_state(config, psi=0.2, psi_dot=0.01))
+    state = run(plant(config, segments=3), start, Controls(), 100.0, 50.0, IMPLICIT).states[-1]
+    after_outputs, fresh = plant(config, segments=3), plant(config, segments=3)
+    after_outputs.outputs(state, Controls(motor_torque=10.0))  # the plant keeps them for the measurement
+    assert after_outputs.control_inputs(state) == fresh.control_inputs(state)
+    later = run(fresh, state, Controls(), 10.0, 10.0, IMPLICIT).states[-1]  # a new state: measured afresh
+    assert after_outputs.control_inputs(later) == fresh.control_inputs(later)
+
+
 @pytest.mark.parametrize("segments", [4, 8])
 def test_the_pre_stretched_start_has_the_rigid_model_s_root_load_and_a_steady_spin_does_not_breathe(
     segments: int,

@@ -63,8 +63,9 @@ class Chord:
 def chord(chain: Chain, state: LumpedState) -> Chord:
     """The chord to end 1's tip node (after a cut at end 1's root, from end 2's tip node through the facility)."""
     tip, sign = chain.chord
-    x, y = (sign * float(value) for value in state.offsets[tip])
-    vx, vy = (sign * float(value) for value in state.offset_rates[tip])
+    offset, rate = state.offsets[tip], state.offset_rates[tip]
+    x, y = sign * float(offset[0]), sign * float(offset[1])
+    vx, vy = sign * float(rate[0]), sign * float(rate[1])
     length_squared = x * x + y * y
     return Chord(
         phi=on_branch(math.atan2(y, x), state.chord_angle),

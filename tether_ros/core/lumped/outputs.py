@@ -75,11 +75,18 @@ def spin_inertia(chain: Chain, state: LumpedState) -> float:
     return float(chain.point_masses[attached] @ (offsets[:, 0] ** 2 + offsets[:, 1] ** 2)) + chain.rotor_inertia
 
 
+MEASURED_FIELDS = ("spin_rate", "motor_rate", "spin_inertia", "z", "z_dot", "facility_position", "end1_position")
+"""The ``TetherState`` fields the controller reads (:func:`measured_fields`), which every output also carries."""
+
+
 def measured_fields(chain: Chain, state: LumpedState, inertia: float | None = None, line: Chord | None = None,
-                    polar: PolarState | None = None) -> dict[str, Any]:  # fmt: skip
-    """The ``TetherState`` fields the controller reads, computed as :func:`lumped_outputs` computes them
-    (``inertia``, ``line`` and ``polar``: the spin inertia, chord and facility's polar state, if already known)."""
-    end1_position, _ = end_vectors(chain, state, 1)
+                    polar: PolarState | None = None, end1_position: FloatArray | None = None
+                    ) -> dict[str, Any]:  # fmt: skip
+    """The ``TetherState`` fields the controller reads (:data:`MEASURED_FIELDS`), computed as :func:`lumped_outputs`
+    computes them (``inertia``, ``line``, ``polar`` and ``end1_position``: the spin inertia, chord, facility's polar
+    state and end 1's position, if already known)."""
+    if end1_position is None:
+        end1_position, _ = end_vectors(chain, state, 1)
     return {
         "spin_rate": (chord(chain, state) if line is None else line).spin_rate,
         "motor_rate": motor_rate(chain, state, polar),
@@ -150,7 +157,7 @@ def lumped_outputs(chain: Chain, configuration: Configuration, state: LumpedStat
     potential = sums.gravity_energy + elastic
     along = np.array([math.cos(line.phi), math.sin(line.phi)])
     rigged = chain.outrigger is not None
-    measured = measured_fields(chain, state, sums.spin_inertia, line, polar)
+    measured = measured_fields(chain, state, sums.spin_inertia, line, polar, ends[1][0])
     shared = shared_fields(configuration, state, controls, mu, (facility_r, facility_v), (com_r, com_v), ends, loads,
                            kinetic, potential)  # fmt: skip
     return TetherOutputs(

@@ -25,6 +25,7 @@ from tether_ros.core.lumped.jacobian import LumpedJacobian
 from tether_ros.core.lumped.kinematics import VectorKinematics, com_vectors, end_vectors, tether_angle
 from tether_ros.core.lumped.layout import LumpedLayout, LumpedState
 from tether_ros.core.lumped.outputs import (
+    MEASURED_FIELDS,
     PointSums,
     control_inputs_from_fields,
     lumped_outputs,
@@ -240,18 +241,20 @@ class LumpedPlant:
         return (break_at(self.chain, segment),)
 
     @cached_property
-    def _last_sums(self) -> dict[str, Any]:
-        """The last state whose sums were taken and its sums: a step's outputs and shape share them."""
+    def _last_state(self) -> dict[str, Any]:
+        """The last state whose sums were taken, its sums and, once computed, its outputs: a step's outputs, shape
+        and measurements share them."""
         return {}
 
     def point_sums(self, state: LumpedState) -> PointSums:
         """The per-step sums over points and segments (``outputs.PointSums``) of ``state``, by :attr:`kernels`."""
-        last = self._last_sums
+        last = self._last_state
         if last.get("state") is not state:
             if self.kernels is LumpedKernels.PYTHON:
                 sums = point_sums(self.chain, state)
             else:
                 sums = compiled_kernels().compiled_point_sums(self._kernel_data, state)
+            last.clear()
             last.update(state=state, sums=sums)
         result: PointSums = last["sums"]
         return result
@@ -261,7 +264,9 @@ class LumpedPlant:
         return root_loads(self.chain, self.configuration, state, self.point_sums(state).tensions)[end]
 
     def outputs(self, state: LumpedState, controls: Controls) -> TetherOutputs:
-        return lumped_outputs(self.chain, self.configuration, state, controls, self.point_sums(state))
+        outputs = lumped_outputs(self.chain, self.configuration, state, controls, self.point_sums(state))
+        self._last_state["outputs"] = outputs  # of the state point_sums just held
+        return outputs
 
     def shape(self, state: LumpedState) -> TetherShapeRecord:
         """Every point's position and velocity and every segment's tension and strain (``TetherShape.msg``)."""
@@ -270,5 +275,10 @@ class LumpedPlant:
 
     def control_inputs(self, state: LumpedState) -> ControlInputs:
         """What the controller measures, from the ``TetherState`` fields it is sent (as the controller node)."""
-        fields = measured_fields(self.chain, state, self.point_sums(state).spin_inertia)
+        sums = self.point_sums(state)
+        outputs: TetherOutputs | None = self._last_state.get("outputs")  # the state's, computed as measured_fields
+        if outputs is None:
+            fields = measured_fields(self.chain, state, sums.spin_inertia)
+        else:
+            fields = {name: getattr(outputs, name) for name in MEASURED_FIELDS}
         return control_inputs_from_fields(self.configuration, fields)
