@@ -2,8 +2,8 @@
 
 The prewarm runs in one fresh interpreter with its own ``NUMBA_CACHE_DIR``; then, in another, shipped lumped
 scenarios run through the command line (a capture and a release on DOP853, the stiff one on Radau with the
-Jacobian, one on CVODE_BDF with its band solver, and the capture on a line that watches its strength), and every
-top-level kernel's numba statistics must show cache hits and no miss (a miss is a compilation: a signature the
+Jacobian, one on CVODE_BDF with its band solver, and the capture and the CVODE one on a line that watches its
+strength), and every top-level kernel's numba statistics must show cache hits and no miss (a miss is a compilation: a signature the
 prewarm did not cache).
 """
 
@@ -24,9 +24,11 @@ SHORT_DURATION_S = 30.0
 """Of the Radau and CVODE runs: a few control steps are all the kernels need to be called."""
 NEVER_REACHED_PA = 1.0e12
 """Pa, the strength of the line whose strength watch the run evaluates at every solver step (never reached)."""
+WATCHED = {"break_at_strength": True, "strength": NEVER_REACHED_PA}
 TOP_LEVEL_KERNELS = (
-    "rhs.right_hand_side", "jacobian.jacobian_entries", "sums.point_sums", "dop853_kernels.initial_step",
-    "dop853_kernels.step", "dop853_kernels.dense_polynomial", "dop853_kernels.dense_value", "stress.largest_stress",
+    "rhs.right_hand_side", "rhs.right_hand_side_packed", "jacobian.jacobian_entries", "sums.point_sums",
+    "dop853_kernels.initial_step", "dop853_kernels.step", "dop853_kernels.dense_polynomial",
+    "dop853_kernels.dense_value", "stress.largest_stress",
 )  # fmt: skip
 
 # Runs the command line in-process on each scenario (argv[1]: a JSON list of [scenario, output]) with its output
@@ -79,7 +81,8 @@ def test_a_lumped_run_after_the_prewarm_loads_every_kernel_from_the_cache_and_co
         SCENARIOS / "f7_release_recoil.yaml",
         variant("f5_rigid_limit", tmp_path, method="Radau"),
         variant("f3_spin_stretch", tmp_path, method="CVODE_BDF", linear_solver="band"),
-        variant("f6_capture_shock", tmp_path, {"break_at_strength": True, "strength": NEVER_REACHED_PA}),
+        variant("f6_capture_shock", tmp_path, WATCHED),
+        variant("f3_spin_stretch", tmp_path, WATCHED, method="CVODE_BDF", linear_solver="band"),
     ]
     runs = [[str(scenario), str(tmp_path / f"bag{number}")] for number, scenario in enumerate(scenarios)]
     result = json.loads(python(["-c", PROBE, json.dumps(runs), json.dumps(TOP_LEVEL_KERNELS)], cache).splitlines()[-1])
