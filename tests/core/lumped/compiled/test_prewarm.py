@@ -3,8 +3,8 @@
 The prewarm runs in one fresh interpreter with its own ``NUMBA_CACHE_DIR``; then, in another, shipped lumped
 scenarios run through the command line (a capture and a release on DOP853, the stiff one on Radau with the
 Jacobian, one on CVODE_BDF with its band solver, and the capture and the CVODE one on a line that watches its
-strength), and every top-level kernel's numba statistics must show cache hits and no miss (a miss is a compilation: a signature the
-prewarm did not cache).
+strength), and every top-level kernel's numba statistics must show cache hits and no miss (a miss is a
+compilation: a signature the prewarm did not cache).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ SHORT_DURATION_S = 30.0
 """Of the Radau and CVODE runs: a few control steps are all the kernels need to be called."""
 NEVER_REACHED_PA = 1.0e12
 """Pa, the strength of the line whose strength watch the run evaluates at every solver step (never reached)."""
-WATCHED = {"break_at_strength": True, "strength": NEVER_REACHED_PA}
+WATCHED: dict[str, object] = {"break_at_strength": True, "strength": NEVER_REACHED_PA}
 TOP_LEVEL_KERNELS = (
     "rhs.right_hand_side", "rhs.right_hand_side_packed", "jacobian.jacobian_entries", "sums.point_sums",
     "dop853_kernels.initial_step", "dop853_kernels.step", "dop853_kernels.dense_polynomial",
