@@ -17,14 +17,18 @@ from tether_ros.core.lumped.settings import LumpedKernels
 from tether_ros.core.lumped.strength import stresses
 from tether_ros.core.records.controls import Controls
 from tether_ros.core.run.breaking import StrengthPeak, peak_watched
+from tether_ros.core.run.build import build_run
 from tether_ros.core.run.integrator import StepStatus, advance
+from tether_ros.core.run.loop import Run, RunStatus
 from tether_ros.core.run.settings import IntegratorSettings
 from tether_ros.core.run.triggers import ConditionTrigger, trigger_condition, vector_condition
+from tether_ros.core.scenario.schema import parse_scenario, read_yaml
 
 from tests.core.cases import circular_state
 from tests.core.lumped.cases import lumped_start
 from tests.core.lumped.compiled.states import combinations, make_plant, random_state
 from tests.core.lumped.compiled.test_broken import CUTS, cut_plant
+from tests.sweep.helpers import REPOSITORY_ROOT
 
 STATES = 6
 TIME_S = 12.5
@@ -32,6 +36,10 @@ TIME_S = 12.5
 KERNELS = tuple(LumpedKernels)
 SLACK_STRENGTH_PA = 1.0e8
 """Pa, the strength of a state whose segments are all slack (its largest stress is 0)."""
+DEMO_FLEXIBLE = REPOSITORY_ROOT / "scenarios" / "demo_flexible.yaml"
+DEMO_DURATION_S = 20.0
+"""s: its captures at t = 0 and their shock (the line peaks at 0.69 of its fibre's strength in the first 100 s)."""
+FIBRE_STRENGTH_PA = 5.8e9
 STEP_S = 0.05
 """s, the control step integrated (a small tether's stiff clamps take thousands of DOP853 steps a second)."""
 
@@ -136,3 +144,28 @@ def test_the_driver_evaluates_the_watch_on_the_vector_and_unpacks_no_state_at_ea
     assert result.status is StepStatus.COMPLETED
     assert result.steps >= 20
     assert _CountedLayout.unpacked <= 2  # the step's end state, not one a solver step
+
+
+def _demo_flexible(break_at_strength: bool) -> Run:
+    document = read_yaml(DEMO_FLEXIBLE.read_text(encoding="utf-8"), str(DEMO_FLEXIBLE))
+    document["duration"] = DEMO_DURATION_S
+    if break_at_strength:
+        document["tether"].update({"break_at_strength": True, "strength": FIBRE_STRENGTH_PA})
+    return Run(build_run(parse_scenario(document, "demo_flexible_short.yaml"), "demo_flexible_short.yaml"))
+
+
+def test_a_line_that_never_reaches_its_strength_integrates_as_the_same_line_unwatched_to_the_bit() -> None:
+    # the watch is armed from t = 0: armed 1 us in, it split the captures' control step and the runs parted there
+    unwatched, watched = _demo_flexible(False), _demo_flexible(True)
+    while unwatched.status is RunStatus.RUNNING:
+        unwatched.advance(Controls())
+        watched.advance(Controls())
+        assert (watched.status, watched.nfev, watched.solver_steps) == (
+            unwatched.status, unwatched.nfev, unwatched.solver_steps,
+        )  # fmt: skip
+        np.testing.assert_array_equal(
+            watched.plant.layout.pack(watched.state), unwatched.plant.layout.pack(unwatched.state)
+        )
+    assert unwatched.status is RunStatus.COMPLETED
+    assert watched.breaks == 0
+    assert 0.0 < watched.strength_peak.ratio < 1.0

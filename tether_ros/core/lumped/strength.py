@@ -25,7 +25,7 @@ from tether_ros.core.lumped.forces import segments
 from tether_ros.core.lumped.layout import LumpedLayout, LumpedState
 from tether_ros.core.physics.event_specs import Sever
 from tether_ros.core.records.arrays import FloatArray
-from tether_ros.core.run.triggers import ConditionTrigger
+from tether_ros.core.run.triggers import ARMING_DELAY_S, ConditionTrigger
 
 if TYPE_CHECKING:
     from tether_ros.core.lumped.plant import LumpedPlant
@@ -43,6 +43,10 @@ def overstress(plant: LumpedPlant, state: LumpedState, strength: float) -> float
     return float(np.max(stresses(plant.chain, plant.point_sums(state).tensions))) / strength - 1.0
 
 
+WATCHED_FROM_S = -ARMING_DELAY_S
+"""s, the watch's ``after``: armed from t = 0 on. A watch is no event scheduled at an instant, which waits for the
+arming delay: armed 1 us into the run, it split the run's first control step there (a new solver from 1 us,
+``integrator.advance``), and a line that never broke integrated differently from the same line unwatched."""
 LargestStress = Callable[[FloatArray], float]
 """Pa, the tether's largest stress in the state an integrator's vector holds."""
 
@@ -68,7 +72,7 @@ def strength_watch(plant: LumpedPlant, strength: float, largest: LargestStress) 
     """The trigger of a break at ``strength``: :func:`overstress` rising through 0, of the state and, with
     ``largest`` (the plant's kernels'), of the integrator's vector."""
     return ConditionTrigger(
-        lambda state: overstress(plant, state, strength), direction=1,
+        lambda state: overstress(plant, state, strength), direction=1, after=WATCHED_FROM_S,
         on_vector=lambda _time, vector: largest(vector) / strength - 1.0,
     )  # fmt: skip
 
