@@ -43,6 +43,7 @@ from typing import Any, Literal
 import numpy as np
 
 from tether_ros.core.records.arrays import FloatArray
+from tether_ros.core.run.cvode_library import NativeCallbacks, NativeCvode
 from tether_ros.core.run.plant import IN_PLACE, InPlace
 
 CvodeMethod = Literal["BDF", "Adams"]
@@ -65,6 +66,9 @@ of those); a normal-mode call (:meth:`CvodeSolver.advance_to`) is bounded by the
 WARNINGS_FILE_VARIABLE = "SUNLOGGER_WARNING_FILENAME"
 """The environment variable SUNDIALS reads, when it creates a solver's context, for its warnings' file."""
 
+NATIVE_OPTIONS = ("method", "rtol", "atol", "max_step", "first_step", "max_num_steps")
+"""The options :class:`~tether_ros.core.run.cvode_library.NativeCvode` takes as scikit-sundae's ``CVODE`` does."""
+
 RightHandSide = Callable[[float, FloatArray], FloatArray]
 Jacobian = Callable[[float, FloatArray], Any]
 
@@ -76,7 +80,9 @@ class CvodeSolver:
     ``into`` is ``fun``'s in-place form (``plant.InPlace``), as is ``jac``'s :data:`~tether_ros.core.run.plant.IN_PLACE`
     attribute where it has one: CVODE's callbacks then write into its own arrays, with no copy of its state.
     ``band`` is ``(lower, upper)``, the Jacobian's bandwidths, for CVODE's band solver (dense without it).
-    ``max_num_steps`` bounds the steps of one :meth:`advance_to` call.
+    ``max_num_steps`` bounds the steps of one :meth:`advance_to` call. ``native``: C callbacks for ``fun`` and
+    ``jac`` (with ``band``), on CVODE's C API (:mod:`tether_ros.core.run.cvode_library`), the same library and
+    calls as scikit-sundae's; ``fun`` is then called only to creep over a bound within rounding.
     """
 
     def __init__(
@@ -95,6 +101,7 @@ class CvodeSolver:
         band: tuple[int, int] | None = None,
         max_num_steps: int = STEPS_PER_CALL,
         into: InPlace | None = None,
+        native: NativeCallbacks | None = None,
     ) -> None:
         self._fun = fun
         self._into = into
@@ -134,12 +141,23 @@ class CvodeSolver:
         if band is not None:
             options.update(linsolver="band", lband=int(band[0]), uband=int(band[1]))
         self._banded = band is not None
-        from sksundae.cvode import CVODE  # here: a scipy method's run does not load SUNDIALS (30 ms)
-
         os.environ.setdefault(WARNINGS_FILE_VARIABLE, os.devnull)
-
         self._sink = io.StringIO()
-        self._solver = CVODE(self._rhs if into is None else self._rhs_into, **options)
+        self._native = native
+        self._library: NativeCvode | None = None
+        self._solver: Any
+        if native is not None:
+            if band is None:
+                raise ValueError("CVODE's C callbacks need its band solver (a band)")
+            self._library = NativeCvode(
+                native.rhs, native.jacobian, native.user_data, self.y.size, band=band,
+                **{key: options[key] for key in NATIVE_OPTIONS},
+            )  # fmt: skip
+            self._solver = self._library
+        else:
+            from sksundae.cvode import CVODE  # here: a scipy method's run does not load SUNDIALS (30 ms)
+
+            self._solver = CVODE(self._rhs if into is None else self._rhs_into, **options)
         result = self._call(self._solver.init_step, self.t, self.y)
         if not result.success:
             self.status = "failed"
@@ -183,6 +201,10 @@ class CvodeSolver:
 
     def _call(self, method: Callable[..., Any], *arguments: Any) -> Any:
         """``method(*arguments)`` with SUNDIALS's printed messages caught (they name what failed)."""
+        if self._native is not None:
+            result = method(*arguments)
+            self.tries, self._evaluated_at = self._native.tries, self._native.evaluated_at
+            return result
         stdout = sys.stdout
         sys.stdout = self._sink
         try:
@@ -191,8 +213,11 @@ class CvodeSolver:
             sys.stdout = stdout
 
     def _message(self, result: Any) -> str:
-        printed = " ".join(self._sink.getvalue().split())
-        self._sink = io.StringIO()
+        if self._library is not None:
+            printed = self._library.take_printed()
+        else:
+            printed = " ".join(self._sink.getvalue().split())
+            self._sink = io.StringIO()
         return f"CVODE: {result.message}" + (f" ({printed})" if printed else "")
 
     def step(self) -> str | None:
