@@ -13,7 +13,7 @@
 #                   (sweeps/demo_flexible_monte_carlo.yaml) into bags/sweep_demo_flexible (about 3 minutes)
 #   make sweep-demo-flexible-break  20 cases of the flexible demo breaking at its fibre's strength under
 #                   widened capture angle errors (sweeps/demo_flexible_break.yaml): the fraction whose line
-#                   breaks, into bags/sweep_demo_flexible_break (about 5 minutes)
+#                   breaks, into bags/sweep_demo_flexible_break (about 2 minutes)
 #   make report     run every validation case and write docs/validation/report.md with its figures
 #   make fuzz       the long fuzz campaign: tests/fuzz with many more examples, then mutated scenarios
 #                   and damaged bags through the command line, hostile Foxglove clients against a run's live
