@@ -19,6 +19,10 @@ the ringing line, not the throw) flown along each of :data:`PATHS` (today's: the
 ratios against today's path with each run's real-time factor and issue 25's goals, each flown once in this run
 (``python benchmarks/bench_lumped.py paths`` for this part alone).
 
+C callbacks (issue 25's last goal, ``python benchmarks/bench_lumped.py native``): the day along today's path and
+along the lumped default with its CVODE on scikit-sundae's Python callbacks and on the kernels' C callbacks
+(``compiled.cvode_callbacks``), with the load average before and after.
+
 Dense against banded (issue 25 item 3, ``python benchmarks/bench_lumped.py banded`` for this part alone): CVODE's
 BDF at the lumped default's tolerances with its dense LU and with its band solver, at N = 10, 20, 40 and 100
 segments of the same tether (S4's, spinning) over BANDED_SPAN_S each; per integrator step (wall time over the
@@ -36,6 +40,7 @@ import sys
 import time
 import timeit
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
@@ -48,6 +53,7 @@ from scipy.linalg import lapack
 
 from tether_ros.core.enumerations import IntegratorMethod
 from tether_ros.core.errors import CoreError
+from tether_ros.core.lumped.compiled.bound import NATIVE_CVODE_METHODS
 from tether_ros.core.lumped.layout import LumpedState
 from tether_ros.core.lumped.plant import LumpedPlant
 from tether_ros.core.lumped.settings import LumpedKernels
@@ -260,6 +266,47 @@ def side_by_side() -> tuple[list[Timing], list[Timing]]:
         print(f"goal: the day at {DAY_GOAL_REAL_TIME:,.0f}x real time (on a quiet core), {path.label}: "
               f"{new_day.real_time:,.0f}x: {met}")  # fmt: skip
     return day, flexible
+
+
+@contextmanager
+def python_callbacks() -> Iterator[None]:
+    """CVODE on the compiled kernels through scikit-sundae's Python callbacks (the path before its C callbacks,
+    ``compiled.cvode_callbacks``): the methods the kernels run on C callbacks emptied for the while."""
+    methods = dict(NATIVE_CVODE_METHODS)
+    NATIVE_CVODE_METHODS.clear()
+    try:
+        yield
+    finally:
+        NATIVE_CVODE_METHODS.update(methods)
+
+
+def native_side_by_side() -> None:
+    """The day along today's path and the lumped default's, its CVODE on scikit-sundae's Python callbacks and on
+    the kernels' C callbacks (issue 25's last goal), with the load; the two CVODE runs' final states compared."""
+    print(f"load average before: {' '.join(f'{value:.2f}' for value in os.getloadavg())}")
+    day = variant(load_scenario(S4), DAY_S, 10, True)
+    default = along(PATHS[2], day, LUMPED_INTEGRATOR_DEFAULT)
+    label = "the day (N = 10, 24 h)"
+    today = fly(f"{label}, {PATHS[0].label}", day, 10, PATHS[0].kernels)
+    with python_callbacks():
+        python, python_run = flown(f"{label}, the lumped default, scikit-sundae's Python callbacks", default, 10)
+    native, native_run = flown(f"{label}, the lumped default, C callbacks", default, 10)
+    for timing in (today, python, native):
+        print(f"{timing.label}: {timing.wall_s:,.1f} s wall, {timing.real_time:,.0f}x real time, {timing.nfev:,d} "
+              f"evaluations, {ratio(timing.real_time, today.real_time)} today's path; final spin "
+              f"{timing.final_spin:.12f} rad/s ({timing.outcome})")  # fmt: skip
+    layout = native_run.plant.layout
+    same = layout.pack(native_run.state).tobytes() == layout.pack(python_run.state).tobytes()
+    print(
+        f"C callbacks against Python callbacks: {ratio(native.real_time, python.real_time)}; final states "
+        f"{'identical to the bit' if same else 'DIFFERENT'}, evaluations {native.nfev:,d} against {python.nfev:,d}"
+    )
+    times = native.real_time / today.real_time
+    print(
+        f"goal: the day at {DAY_GOAL_RATIO:g}x today's path, C callbacks: {times:.2f}x: "
+        f"{'met' if times >= DAY_GOAL_RATIO else 'NOT met'}"
+    )
+    print(f"load average after: {' '.join(f'{value:.2f}' for value in os.getloadavg())}")
 
 
 BANDED_SEGMENTS = (10, 20, 40, 100)
@@ -536,5 +583,7 @@ if __name__ == "__main__":
         banded_costs(load_scenario(S4))
     elif sys.argv[1:] == ["paths"]:
         side_by_side()
+    elif sys.argv[1:] == ["native"]:
+        native_side_by_side()
     else:
         main()

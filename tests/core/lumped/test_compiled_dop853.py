@@ -125,12 +125,13 @@ def test_the_compiled_dop853_follows_scipys_steps_and_states(reaction: str, damp
     assert compiled.status == scipy_solver.status == "running"
 
 
-def test_only_a_compiled_plant_running_dop853_brings_its_own_solver() -> None:
+def test_only_a_compiled_plant_running_dop853_or_cvode_brings_its_own_solver() -> None:
     lumped = soft_plant("inertial", 0.0)
     controls = Controls(motor_torque=TORQUE_NM)
     assert lumped.solver("DOP853", controls) is not None
     assert lumped.solver("RK45", controls) is None
-    assert lumped.solver("CVODE_BDF", controls) is None
+    assert lumped.solver("CVODE_BDF", controls) is not None  # CVODE on the kernels' C callbacks
+    assert lumped.with_kernels(LumpedKernels.PYTHON).solver("CVODE_BDF", controls) is None
     assert lumped.with_kernels(LumpedKernels.PYTHON).solver("DOP853", controls) is None
 
 

@@ -7,7 +7,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 
+from tether_ros.core.errors import CoreError
+from tether_ros.core.lumped.compiled.bound import NATIVE_CVODE_METHODS
 from tether_ros.core.lumped.compiled.cvode_callbacks import C_LIMIT, CallbackData
 from tether_ros.core.lumped.layout import INTEGRALS
 from tether_ros.core.lumped.plant import LumpedPlant
@@ -16,7 +19,7 @@ from tether_ros.core.records.controls import Controls
 from tether_ros.core.run.build import build_run
 from tether_ros.core.run.control import Controller
 from tether_ros.core.run.cvode import CvodeSolver
-from tether_ros.core.run.loop import Run
+from tether_ros.core.run.loop import Run, RunStatus
 from tether_ros.core.scenario.schema import Scenario, load_scenario
 from tether_ros.validation.materials import DYNEEMA_SK78
 
@@ -38,19 +41,28 @@ SMALL_CONTROL_S = 0.5
 RTOL, ATOL = 1e-9, 1e-7
 TORQUE_N_M = 2.0e4
 EVALUATION_LIMIT = 40
+SHORT_BUDGET_STEPS = 3
+"""integrator.max_steps for a control step that runs out of them (the day's first takes hundreds)."""
 
 Record = tuple[float, float | None, int, int, int, bytes]
 
 
-def day_plant() -> tuple[LumpedPlant, Any, Controls, Any]:
-    """The benchmark day's set-up at N = 10 (S4 spinning, lumped in Dyneema, the lumped default integrator)."""
+def day_scenario(integrator: dict[str, Any] | None = None) -> Scenario:
+    """The benchmark day's set-up at N = 10 (S4 spinning, lumped in Dyneema, the lumped default integrator, with
+    ``integrator``'s settings over it) over :data:`DAY_SPAN_S`."""
     document: dict[str, Any] = load_scenario(S4).model_dump()
+    document["duration"] = DAY_SPAN_S
     document["initial_state"]["coordinates"]["psi_dot"] = SPINNING_PSI_DOT
     lumped = {"model": "lumped", "segments": DAY_SEGMENTS, "youngs_modulus": DYNEEMA_SK78.youngs_modulus,
               "damping_ratio": DAMPING_RATIO}  # fmt: skip
     document["tether"] = {**document["tether"], **lumped}
-    document["integrator"] = dict(LUMPED_INTEGRATOR_DEFAULT)
-    scenario = Scenario.model_validate(document)
+    document["integrator"] = {**LUMPED_INTEGRATOR_DEFAULT, **(integrator or {})}
+    return Scenario.model_validate(document)
+
+
+def day_plant() -> tuple[LumpedPlant, Any, Controls, Any]:
+    """The benchmark day's plant, start, first controls and integrator settings."""
+    scenario = day_scenario()
     setup = build_run(scenario)
     run = Run(setup)
     command = Controller(setup.controller).command(run.control_inputs(), scenario.control_step)
@@ -128,3 +140,90 @@ def test_past_its_evaluation_limit_the_right_hand_side_stops_cvode_with_a_messag
     assert message is not None
     assert "right-hand-side function had a non-recoverable error" in message
     assert cvode.nfev == EVALUATION_LIMIT + 1  # CVODE counts the call refused
+
+
+def flown_through_the_driver(scenario: Scenario) -> tuple[list[tuple[bytes, int]], str]:
+    """Each control step's state and the run's evaluations, as the headless runner flies ``scenario``; the
+    failure that ended it, if one did."""
+    setup = build_run(scenario)
+    run = Run(setup)
+    controller = Controller(setup.controller)
+    steps: list[tuple[bytes, int]] = []
+    try:
+        while run.status is RunStatus.RUNNING:
+            command = controller.command(run.control_inputs(), scenario.control_step)
+            run.advance(Controls(command.motor_torque, command.axial_force))
+            steps.append((run.plant.layout.pack(run.state).tobytes(), run.nfev))
+    except CoreError as error:
+        return steps, str(error)
+    return steps, str(run.failure or "")
+
+
+def test_the_driver_flies_the_lumped_default_on_c_callbacks_as_on_python_callbacks(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    native = flown_through_the_driver(day_scenario())
+    monkeypatch.delitem(NATIVE_CVODE_METHODS, "CVODE_BDF")
+    python = flown_through_the_driver(day_scenario())
+    assert len(python[0]) == DAY_SPAN_S / CONTROL_STEP_S
+    assert native == python
+
+
+def test_a_control_step_out_of_steps_fails_alike_on_c_and_python_callbacks(monkeypatch: pytest.MonkeyPatch) -> None:
+    scenario = day_scenario({"max_steps": SHORT_BUDGET_STEPS})
+    native = flown_through_the_driver(scenario)
+    monkeypatch.delitem(NATIVE_CVODE_METHODS, "CVODE_BDF")
+    python = flown_through_the_driver(scenario)
+    assert "integrator.max_steps" in python[1]
+    assert native == python
+
+
+class _SpentError(Exception):
+    """The test's budget, spent."""
+
+
+class _Budget:
+    """The driver's evaluation budget in small: counts evaluations and raises past ``limit``."""
+
+    def __init__(self, limit: int) -> None:
+        self.limit = limit
+        self.evaluations = 0
+
+    def evaluate(self, count: int = 1) -> None:
+        self.evaluations += count
+        if self.evaluations > self.limit:
+            raise _SpentError
+
+    def meter(self, count: int) -> int:
+        self.evaluate(count)
+        return self.limit - self.evaluations
+
+
+def test_the_drivers_meter_stops_the_c_callbacks_at_the_evaluation_the_python_callbacks_stop_at() -> None:
+    lumped, state, controls, settings = day_plant()
+    atol = settings.absolute_tolerance(lumped.layout)
+    y0 = lumped.layout.pack(state)
+    equations = lumped.equations(controls, state)
+    band = lumped.bandwidths()
+    spent_at = []
+    for native in (False, True):
+        budget = _Budget(EVALUATION_LIMIT)
+
+        def counted(time: float, y: Any, budget: _Budget = budget) -> Any:
+            budget.evaluate()
+            return equations(time, y)
+
+        def counted_into(time: float, y: Any, out: Any, budget: _Budget = budget) -> None:
+            budget.evaluate()
+            equations.into(time, y, out)  # type: ignore[attr-defined]  # the compiled kernels' equations
+
+        callbacks = CallbackData.of(lumped._kernel_data, y0.size, controls.motor_torque, band, state.time)
+        cvode = CvodeSolver(
+            counted, state.time, y0, DAY_SPAN_S, method="BDF", rtol=settings.rtol, atol=atol,
+            jac=lumped.jacobian(controls, state), band=band, into=counted_into,
+            native=callbacks if native else None, evaluations=budget.meter if native else None,
+        )  # fmt: skip
+        with pytest.raises(_SpentError):
+            cvode.advance_to(DAY_SPAN_S)
+        spent_at.append(budget.evaluations)
+    assert spent_at == [EVALUATION_LIMIT + 1, EVALUATION_LIMIT + 1]

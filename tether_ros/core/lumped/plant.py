@@ -152,8 +152,9 @@ class LumpedPlant:
         return bound
 
     def solver(self, method: IntegratorMethod, controls: Controls) -> SolverFactory | None:
-        """The compiled DOP853 on the compiled kernels (:class:`~tether_ros.core.run.plant.SolverPlant`); the
-        Python reference path, and every other method, run the driver's (scipy's or CVODE's)."""
+        """The compiled DOP853, and CVODE on C callbacks, on the compiled kernels
+        (:class:`~tether_ros.core.run.plant.SolverPlant`); the Python reference path, and every other method, run
+        the driver's (scipy's or CVODE's)."""
         if self.kernels is LumpedKernels.PYTHON:
             return None
         factory: SolverFactory | None = compiled_kernels().compiled_solver(self._kernel_data, method, controls)

@@ -2,13 +2,12 @@
 
 numba compiles a kernel for the types of the arguments it is first called with (an array's dtype, dimensions,
 layout and whether it is read-only), then caches that signature on disk (docs/performance.md). A run calls the
-kernels through its plant (the right-hand side, the Jacobian, dense or sparse, and the per-step sums, of an
-initial state and of the integrator's states; on DOP853 the compiled DOP853's initial step, step and dense output;
-on CVODE the in-place right-hand side and Jacobian on its arrays; the strength watch's largest stress of either's
-vectors),
-with the arrays the plant builds; this module makes the same calls on small plants of every motor reaction, so
-that a run after it loads every kernel from the cache (``tests/core/lumped/compiled/test_prewarm.py`` checks a run
-compiles nothing). Imports numba.
+kernels through its plant (the right-hand side, the Jacobian, dense or sparse, and the per-step sums, of an initial
+state and of the integrator's states; on DOP853 the compiled DOP853's initial step, step and dense output; on CVODE
+its C callbacks with the band solver, else the in-place right-hand side and Jacobian on its arrays; the strength
+watch's largest stress of either's vectors), with the arrays the plant builds; this module makes the same calls on
+small plants of every motor reaction, so that a run after it loads every kernel from the cache
+(``tests/core/lumped/compiled/test_prewarm.py`` checks a run compiles nothing). Imports numba.
 
 It first deletes the kernels' cache: numba checks a cached kernel against its own source file only, so a kernel
 whose helper in another file (``compiled/arithmetic.py``) changed would load its old machine code. ``make build``
@@ -57,6 +56,8 @@ BREAKING_STRESS_PA = 1.0e12
 DOP853 = IntegratorSettings(method="DOP853")
 CVODE_BDF = IntegratorSettings(method="CVODE_BDF")
 """Its callbacks give the kernels CVODE's own arrays, the state read-only (a signature of its own)."""
+CVODE_BAND = IntegratorSettings(method="CVODE_BDF", linear_solver="band")
+"""CVODE on the kernels' C callbacks (``compiled.cvode_callbacks``), the lumped default's."""
 DENSE_SAMPLE_S = 1e-9
 """s, inside the first step of a DOP853 leg from t = 0: reaching it takes a step and evaluates its dense output."""
 CACHE_PATTERNS = ("*.nbi", "*.nbc")
@@ -109,6 +110,7 @@ def prewarm() -> int:
             plant.outputs(plant.layout.unpack(1.0, vector), controls)
             Leg(plant, state, controls, DOP853, 1.0).reach(DENSE_SAMPLE_S)  # the compiled DOP853's kernels
             Leg(plant, state, controls, CVODE_BDF, 1.0).reach(DENSE_SAMPLE_S)  # in place on CVODE's arrays
+            Leg(plant, state, controls, CVODE_BAND, 1.0).reach(DENSE_SAMPLE_S)  # its C callbacks
             watch = plant.strength_watch()
             assert watch is not None
             for method in (DOP853, CVODE_BDF):  # the watch of each one's vectors (a step across its arming: no sample)

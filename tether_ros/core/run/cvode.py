@@ -70,6 +70,8 @@ NATIVE_OPTIONS = ("method", "rtol", "atol", "max_step", "first_step", "max_num_s
 """The options :class:`~tether_ros.core.run.cvode_library.NativeCvode` takes as scikit-sundae's ``CVODE`` does."""
 
 RightHandSide = Callable[[float, FloatArray], FloatArray]
+EvaluationMeter = Callable[[int], int]
+"""The driver's meter (``run.plant.SolverFactory``): counts evaluations, returns how many the budget has left."""
 Jacobian = Callable[[float, FloatArray], Any]
 
 
@@ -82,7 +84,10 @@ class CvodeSolver:
     ``band`` is ``(lower, upper)``, the Jacobian's bandwidths, for CVODE's band solver (dense without it).
     ``max_num_steps`` bounds the steps of one :meth:`advance_to` call. ``native``: C callbacks for ``fun`` and
     ``jac`` (with ``band``), on CVODE's C API (:mod:`tether_ros.core.run.cvode_library`), the same library and
-    calls as scikit-sundae's; ``fun`` is then called only to creep over a bound within rounding.
+    calls as scikit-sundae's. ``fun`` is then called once first, at ``t0`` and ``y0`` (the driver counts it and
+    refuses a non-finite derivative there), standing for CVODE's own first evaluation (there too), and to creep
+    over a bound within rounding; ``evaluations``, the driver's meter, counts the callbacks' evaluations after
+    each call (raising once the budget is spent) and bounds them (the callbacks refuse past what it has left).
     """
 
     def __init__(
@@ -102,6 +107,7 @@ class CvodeSolver:
         max_num_steps: int = STEPS_PER_CALL,
         into: InPlace | None = None,
         native: NativeCallbacks | None = None,
+        evaluations: EvaluationMeter | None = None,
     ) -> None:
         self._fun = fun
         self._into = into
@@ -144,11 +150,16 @@ class CvodeSolver:
         os.environ.setdefault(WARNINGS_FILE_VARIABLE, os.devnull)
         self._sink = io.StringIO()
         self._native = native
+        self._meter = evaluations
+        self._metered = 0
+        """The callbacks' evaluations counted (by the meter, or by ``fun``'s first call)."""
         self._library: NativeCvode | None = None
         self._solver: Any
         if native is not None:
             if band is None:
                 raise ValueError("CVODE's C callbacks need its band solver (a band)")
+            fun(self.t, self.y)
+            self._metered = 1
             self._library = NativeCvode(
                 native.rhs, native.jacobian, native.user_data, self.y.size, band=band,
                 **{key: options[key] for key in NATIVE_OPTIONS},
@@ -202,8 +213,15 @@ class CvodeSolver:
     def _call(self, method: Callable[..., Any], *arguments: Any) -> Any:
         """``method(*arguments)`` with SUNDIALS's printed messages caught (they name what failed)."""
         if self._native is not None:
+            if self._meter is not None:
+                self._native.limit_evaluations(self._metered + self._meter(0))
             result = method(*arguments)
             self.tries, self._evaluated_at = self._native.tries, self._native.evaluated_at
+            made = self._native.evaluations - self._metered
+            if made > 0:
+                self._metered += made
+                if self._meter is not None:
+                    self._meter(made)
             return result
         stdout = sys.stdout
         sys.stdout = self._sink

@@ -113,6 +113,13 @@ class NativeCallbacks(Protocol):
     def evaluated_at(self) -> tuple[float, float]:
         """The last two of them."""
 
+    @property
+    def evaluations(self) -> int:
+        """The right-hand side's calls (a refused one too)."""
+
+    def limit_evaluations(self, limit: int) -> None:
+        """Past ``limit`` calls, the right-hand side refuses (CVODE stops, ``CV_RHSFUNC_FAIL``)."""
+
 
 @dataclass(frozen=True)
 class StepResult:

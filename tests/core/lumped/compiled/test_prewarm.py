@@ -26,7 +26,8 @@ NEVER_REACHED_PA = 1.0e12
 """Pa, the strength of the line whose strength watch the run evaluates at every solver step (never reached)."""
 WATCHED: dict[str, object] = {"break_at_strength": True, "strength": NEVER_REACHED_PA}
 TOP_LEVEL_KERNELS = (
-    "rhs.right_hand_side", "rhs.right_hand_side_packed", "jacobian.jacobian_entries", "sums.point_sums",
+    "rhs.right_hand_side", "cvode_callbacks.compiled_callbacks",
+    "jacobian.jacobian_entries", "sums.point_sums",
     "dop853_kernels.initial_step", "dop853_kernels.step", "dop853_kernels.dense_polynomial",
     "dop853_kernels.dense_value", "stress.largest_stress",
 )  # fmt: skip
@@ -47,7 +48,11 @@ stats = {}
 for name in json.loads(sys.argv[2]):
     module, function = name.split(".")
     kernel = getattr(importlib.import_module(f"tether_ros.core.lumped.compiled.{module}"), function)
-    stats[name] = {"hits": sum(kernel.stats.cache_hits.values()), "misses": sum(kernel.stats.cache_misses.values())}
+    if hasattr(kernel, "stats"):
+        stats[name] = {"hits": sum(kernel.stats.cache_hits.values()), "misses": sum(kernel.stats.cache_misses.values())}
+    else:  # CVODE's C callbacks (numba's cfuncs): each loaded from the cache, or compiled (a miss)
+        hits = [callback.cache_hits for callback in kernel()]
+        stats[name] = {"hits": sum(hits), "misses": hits.count(0)}
 print(json.dumps({"codes": codes, "stats": stats}))
 """
 

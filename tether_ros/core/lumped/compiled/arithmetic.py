@@ -27,7 +27,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 from llvmlite import ir
-from numba import njit, types
+from numba import cfunc, njit, types
 from numba.core import config as numba_config
 from numba.extending import intrinsic
 from numpy.typing import NDArray
@@ -64,8 +64,24 @@ def kernel(function: Function) -> Function:
     directory, and raises if none can be written; the kernels then take :func:`fallback_cache_directory`, and
     failing that compile on every run without a cache (a second or two), rather than refuse to run.
     """
+    compiled: Function = _cached(lambda options: njit(**options)(function))
+    return compiled
+
+
+def c_kernel(signature: Any) -> Callable[[Function], Any]:
+    """A decorator: ``function`` as a C function of ``signature`` (numba's ``cfunc``: its ``address`` for C
+    callers), compiled and cached as :func:`kernel`."""
+
+    def decorate(function: Function) -> Any:
+        return _cached(lambda options: cfunc(signature, **options)(function))
+
+    return decorate
+
+
+def _cached(compile_with: Callable[[dict[str, Any]], Any]) -> Any:
+    """``compile_with(KERNEL_OPTIONS)``, cached where numba can (:func:`kernel`)."""
     try:
-        compiled: Function = njit(**KERNEL_OPTIONS)(function)
+        return compile_with(KERNEL_OPTIONS)
     except RuntimeError as error:
         if NO_CACHE_LOCATION not in str(error):
             raise
@@ -73,10 +89,9 @@ def kernel(function: Function) -> Function:
         try:
             directory.mkdir(mode=0o700, parents=True, exist_ok=True)
             setattr(numba_config, "CACHE_DIR", str(directory))  # noqa: B010 (no attribute in its stubs)
-            compiled = njit(**KERNEL_OPTIONS)(function)
+            return compile_with(KERNEL_OPTIONS)
         except (OSError, RuntimeError):
-            compiled = njit(**{**KERNEL_OPTIONS, "cache": False})(function)
-    return compiled
+            return compile_with({**KERNEL_OPTIONS, "cache": False})
 
 
 def _fused_multiply_add(typing_context: Any, a: Any, b: Any, c: Any) -> Any:

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from tether_ros.core.enumerations import IntegratorMethod
 from tether_ros.core.lumped.chain import Chain
 from tether_ros.core.lumped.compiled.arithmetic import NUMPY_ABS_FUSED, IntArray
+from tether_ros.core.lumped.compiled.cvode_callbacks import native_cvode
 from tether_ros.core.lumped.compiled.data import F_TOTAL_MASS, KernelData
 from tether_ros.core.lumped.compiled.dop853 import CompiledDop853
 from tether_ros.core.lumped.compiled.jacobian import jacobian_entries
@@ -34,6 +35,7 @@ from tether_ros.core.lumped.layout import LumpedLayout, LumpedState
 from tether_ros.core.lumped.outputs import PointSums
 from tether_ros.core.records.arrays import FloatArray
 from tether_ros.core.records.controls import Controls
+from tether_ros.core.run.cvode import CvodeMethod
 from tether_ros.core.run.plant import JacobianFunction, SolverFactory
 
 
@@ -72,11 +74,15 @@ class CompiledEquations:
 
 COMPILED_SOLVERS: dict[IntegratorMethod, type[CompiledDop853]] = {"DOP853": CompiledDop853}
 """The methods with a compiled solver on these kernels (the others run scipy's or CVODE's on the equations)."""
+NATIVE_CVODE_METHODS: dict[IntegratorMethod, CvodeMethod] = {"CVODE_BDF": "BDF", "CVODE_ADAMS": "Adams"}
+"""The methods CVODE runs on the kernels' C callbacks (``cvode_callbacks.native_cvode``), where it has them."""
 
 
 def compiled_solver(data: KernelData, method: IntegratorMethod, controls: Controls) -> SolverFactory | None:
     """The compiled solver of ``method`` on these kernels with ``controls`` held, as the driver constructs
     scipy's solvers; None if ``method`` has none."""
+    if method in NATIVE_CVODE_METHODS:
+        return partial(native_cvode, data=data, torque=controls.motor_torque, method=NATIVE_CVODE_METHODS[method])
     solver = COMPILED_SOLVERS.get(method)
     if solver is None:
         return None

@@ -1,12 +1,12 @@
 """CVODE's right-hand side and Jacobian for the compiled lumped kernels, as C functions (numba ``cfunc``).
 
 CVODE (:mod:`tether_ros.core.run.cvode_library`) calls them straight from C, with no return to Python an
-evaluation. They are compiled once (cached on disk, as every kernel), not per plant: a plant's arrays reach
-them through CVODE's ``user_data``, a pointer to an int64 array of :data:`SLOTS` (:class:`CallbackData`), the
-arrays' addresses and sizes, read with ``pointer_at``. SUNDIALS's vectors and band matrix are read through
-their structures' fields (``N_VectorContent_Serial``'s data, ``SUNMatrixContent_Band``'s data, ldim and s_mu:
-SUNDIALS 7's layout, checked against the library's accessors when the data are bound,
-:func:`tether_ros.core.run.cvode_library.check_layout`).
+evaluation. They are compiled once (cached on disk as every kernel, ``arithmetic.c_kernel``), not per plant: a
+plant's arrays reach them through CVODE's ``user_data``, a pointer to an int64 array of :data:`SLOTS`
+(:class:`CallbackData`), the arrays' addresses and sizes, read with ``pointer_at``. SUNDIALS's vectors and band
+matrix are read through their structures' fields (``N_VectorContent_Serial``'s data, ``SUNMatrixContent_Band``'s
+data, ldim and s_mu: SUNDIALS 7's layout in scikit-sundae's build, checked against the library's accessors when a
+problem is set up, ``cvode_library.check_layout``).
 
 The right-hand side keeps the books :class:`~tether_ros.core.run.cvode.CvodeSolver` keeps from its Python
 callback (the last two distinct times it was evaluated at, the tries) and counts evaluations against a limit:
@@ -16,15 +16,17 @@ past it, it returns :data:`UNRECOVERABLE` (CVODE stops with ``CV_RHSFUNC_FAIL``)
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cache
 from typing import Any
 
 import numpy as np
-from numba import cfunc, njit, types
+from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 from numba.np.numpy_support import carray
 from numpy.typing import NDArray
 
+from tether_ros.core.lumped.compiled.arithmetic import c_kernel, kernel
 from tether_ros.core.lumped.compiled.data import (
     P_COORDINATES,
     P_DAMPING,
@@ -48,7 +50,9 @@ from tether_ros.core.lumped.compiled.rhs import (
     right_hand_side_packed,
 )
 from tether_ros.core.records.arrays import FloatArray
+from tether_ros.core.run.cvode import CvodeMethod, CvodeSolver, EvaluationMeter, Jacobian, RightHandSide
 from tether_ros.core.run.cvode_library import BAND_DATA, BAND_LDIM, BAND_STORED_UPPER, CONTENT, SERIAL_DATA
+from tether_ros.core.run.plant import InPlace
 
 # CVODE's convention for a user function's return value.
 SUCCESS = 0
@@ -111,19 +115,19 @@ pointer_at: Any = intrinsic(_pointer_at)
 address_of: Any = intrinsic(_address_of)
 
 
-@njit(cache=True)
+@kernel
 def _word(address: int, offset: int) -> int:
     """The int64 at ``address + offset``."""
     return carray(pointer_at(address + offset), (1,), np.int64)[0]  # type: ignore[no-any-return, unused-ignore]
 
 
-@njit(cache=True)
+@kernel
 def _index(address: int, offset: int) -> int:
     """The ``sunindextype`` (int32 in scikit-sundae's build) at ``address + offset``."""
     return carray(pointer_at(address + offset), (1,), np.int32)[0]  # type: ignore[no-any-return, unused-ignore]
 
 
-@njit(cache=True)
+@kernel
 def _vector_data(vector: int) -> int:
     """The address of a serial ``N_Vector``'s data."""
     return _word(_word(vector, CONTENT), SERIAL_DATA)
@@ -134,7 +138,6 @@ JACOBIAN_SIGNATURE = types.intc(types.double, types.voidptr, types.voidptr, type
                                 types.voidptr, types.voidptr, types.voidptr)  # fmt: skip
 
 
-@cfunc(RHS_SIGNATURE, cache=True)
 def rhs_callback(time: float, y: Any, derivative: Any, user_data: Any) -> int:
     """CVODE's ``CVRhsFn``: the plant's right-hand side at ``time`` and ``y`` into ``derivative``."""
     slots = carray(user_data, (SLOTS,), np.int64)
@@ -159,7 +162,6 @@ def rhs_callback(time: float, y: Any, derivative: Any, user_data: Any) -> int:
     return SUCCESS
 
 
-@cfunc(JACOBIAN_SIGNATURE, cache=True)
 def jacobian_callback(time: float, y: Any, _derivative: Any, matrix: Any, user_data: Any, _work1: Any,
                       _work2: Any, _work3: Any) -> int:  # fmt: skip
     """CVODE's ``CVLsJacFn``: ``d f / d y`` at ``y`` into its band matrix (zeroed by CVODE), through the dense
@@ -190,6 +192,14 @@ def jacobian_callback(time: float, y: Any, _derivative: Any, matrix: Any, user_d
         for row in range(max(0, column - upper), min(size, column + lower + 1)):
             band[column * ldim + row - column + stored_upper] = dense[row * size + column]
     return SUCCESS
+
+
+@cache
+def compiled_callbacks() -> tuple[Any, Any]:
+    """:func:`rhs_callback` and :func:`jacobian_callback` as C functions (numba's ``cfunc``, their ``address``
+    CVODE's), compiled (or loaded from the cache) at their first use, not on import: the prewarm clears the cache
+    before it compiles (``lumped.prewarm``), and a run on another method never loads them."""
+    return c_kernel(RHS_SIGNATURE)(rhs_callback), c_kernel(JACOBIAN_SIGNATURE)(jacobian_callback)
 
 
 @dataclass
@@ -254,11 +264,11 @@ class CallbackData:
 
     @property
     def rhs(self) -> int:
-        return int(rhs_callback.address or 0)
+        return int(compiled_callbacks()[0].address)
 
     @property
     def jacobian(self) -> int:
-        return int(jacobian_callback.address or 0)
+        return int(compiled_callbacks()[1].address)
 
     @property
     def user_data(self) -> int:
@@ -271,3 +281,35 @@ class CallbackData:
     @property
     def evaluated_at(self) -> tuple[float, float]:
         return float(self.times[0]), float(self.times[1])
+
+    @property
+    def evaluations(self) -> int:
+        return int(self.counts[C_EVALUATIONS])
+
+    def limit_evaluations(self, limit: int) -> None:
+        self.counts[C_LIMIT] = limit
+
+
+def native_cvode(
+    fun: RightHandSide,
+    t0: float,
+    y0: FloatArray,
+    t_bound: float,
+    *,
+    data: KernelData,
+    torque: float,
+    method: CvodeMethod,
+    evaluations: EvaluationMeter | None = None,
+    band: tuple[int, int] | None = None,
+    jac: Jacobian | None = None,
+    into: InPlace | None = None,
+    **options: Any,
+) -> CvodeSolver:
+    """CVODE on these callbacks (``CvodeSolver(native=...)``) as the driver constructs its solvers, where it has
+    them: the band solver with the plant's Jacobian; otherwise scikit-sundae's on ``into`` (which the driver
+    counts itself) and ``jac``."""
+    if band is None or jac is None:
+        return CvodeSolver(fun, t0, y0, t_bound, method=method, jac=jac, band=band, into=into, **options)
+    callbacks = CallbackData.of(data, int(np.size(y0)), torque, band, float(t0))
+    return CvodeSolver(fun, t0, y0, t_bound, method=method, jac=jac, band=band, native=callbacks,
+                       evaluations=evaluations, **options)  # fmt: skip
