@@ -280,6 +280,10 @@ def python_callbacks() -> Iterator[None]:
         NATIVE_CVODE_METHODS.update(methods)
 
 
+WARM_UP_S = 60.0
+"""s of the day flown on each CVODE path before the timings."""
+
+
 def native_side_by_side() -> None:
     """The day along today's path and the lumped default's, its CVODE on scikit-sundae's Python callbacks and on
     the kernels' C callbacks (issue 25's last goal), with the load; the two CVODE runs' final states compared."""
@@ -287,6 +291,10 @@ def native_side_by_side() -> None:
     day = variant(load_scenario(S4), DAY_S, 10, True)
     default = along(PATHS[2], day, LUMPED_INTEGRATOR_DEFAULT)
     label = "the day (N = 10, 24 h)"
+    warm_up = along(PATHS[2], variant(load_scenario(S4), WARM_UP_S, 10, True), LUMPED_INTEGRATOR_DEFAULT)
+    with python_callbacks():
+        fly("warm-up", warm_up, 10)  # the kernels' cache and SUNDIALS loaded before the timing
+    fly("warm-up", warm_up, 10)  # and the C callbacks'
     today = fly(f"{label}, {PATHS[0].label}", day, 10, PATHS[0].kernels)
     with python_callbacks():
         python, python_run = flown(f"{label}, the lumped default, scikit-sundae's Python callbacks", default, 10)
