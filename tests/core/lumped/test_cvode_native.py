@@ -71,15 +71,15 @@ def day_plant() -> tuple[LumpedPlant, Any, Controls, Any]:
 
 
 def solver(lumped: LumpedPlant, state: Any, controls: Controls, atol: Any, rtol: float, span: float,
-           native: bool) -> tuple[CvodeSolver, CallbackData | None]:  # fmt: skip
+           native: bool, **options: Any) -> tuple[CvodeSolver, CallbackData | None]:  # fmt: skip
     y0 = lumped.layout.pack(state)
     equations = lumped.equations(controls, state)
     band = lumped.bandwidths()
     callbacks = CallbackData.of(lumped._kernel_data, y0.size, controls.motor_torque, band, state.time)
     solver = CvodeSolver(
-        equations, state.time, y0, state.time + span, method="BDF", rtol=rtol, atol=atol,
+        equations, state.time, y0, state.time + span, rtol=rtol, atol=atol,
         jac=lumped.jacobian(controls, state), band=band, into=equations.into,  # type: ignore[attr-defined]  # the compiled kernels' equations
-        native=callbacks if native else None,
+        native=callbacks if native else None, **{"method": "BDF", **options},
     )  # fmt: skip
     return solver, callbacks if native else None
 
@@ -106,11 +106,14 @@ def fly(solver: CvodeSolver, control_s: float) -> tuple[list[Record], list[str |
     return records, messages, inside
 
 
-def test_the_benchmark_days_first_200_s_on_c_callbacks_are_scikit_sundaes_to_the_bit() -> None:
+@pytest.mark.parametrize("method", ["BDF", "Adams"])
+def test_the_benchmark_days_first_200_s_on_c_callbacks_are_scikit_sundaes_to_the_bit(method: str) -> None:
     lumped, state, controls, settings = day_plant()
     atol = settings.absolute_tolerance(lumped.layout)
-    python = fly(solver(lumped, state, controls, atol, settings.rtol, DAY_SPAN_S, native=False)[0], CONTROL_STEP_S)
-    native = fly(solver(lumped, state, controls, atol, settings.rtol, DAY_SPAN_S, native=True)[0], CONTROL_STEP_S)
+    python, native = (
+        fly(solver(lumped, state, controls, atol, settings.rtol, DAY_SPAN_S, native, method=method)[0], CONTROL_STEP_S)
+        for native in (False, True)
+    )
     assert python[0][-1][0] == DAY_SPAN_S
     assert len(python[0]) > ONE_STEPS
     assert native == python
@@ -227,3 +230,15 @@ def test_the_drivers_meter_stops_the_c_callbacks_at_the_evaluation_the_python_ca
             cvode.advance_to(DAY_SPAN_S)
         spent_at.append(budget.evaluations)
     assert spent_at == [EVALUATION_LIMIT + 1, EVALUATION_LIMIT + 1]
+
+
+def test_cvode_out_of_steps_in_one_call_says_so_in_the_same_words_on_c_and_python_callbacks() -> None:
+    lumped, state, controls, settings = day_plant()
+    atol = settings.absolute_tolerance(lumped.layout)
+    messages = []
+    for native in (False, True):
+        cvode = solver(lumped, state, controls, atol, settings.rtol, DAY_SPAN_S, native, max_num_steps=5)[0]
+        messages.append((cvode.advance_to(DAY_SPAN_S), cvode.out_of_steps, cvode.t, cvode.nfev))
+    assert messages[0][0] is not None
+    assert "mxstep" in messages[0][0]
+    assert messages[1] == messages[0]
