@@ -3,6 +3,7 @@ scikit-sundae's Python callbacks fly, to the bit: the same library, options and 
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +42,9 @@ SMALL_CONTROL_S = 0.5
 RTOL, ATOL = 1e-9, 1e-7
 TORQUE_N_M = 2.0e4
 EVALUATION_LIMIT = 40
+CREEP_START_S = 1000.0
+CREEP_SPAN_S = 1e-13
+"""s, a bound within 2 eps |t| of the start: CVODE refuses it (``CV_TOO_CLOSE``), the solver creeps over it."""
 SHORT_BUDGET_STEPS = 3
 """integrator.max_steps for a control step that runs out of them (the day's first takes hundreds)."""
 
@@ -202,34 +206,52 @@ class _Budget:
         return self.limit - self.evaluations
 
 
-def test_the_drivers_meter_stops_the_c_callbacks_at_the_evaluation_the_python_callbacks_stop_at() -> None:
-    lumped, state, controls, settings = day_plant()
-    atol = settings.absolute_tolerance(lumped.layout)
+def metered(lumped: LumpedPlant, state: Any, controls: Controls, settings: Any, span: float, native: bool,
+            budget: _Budget) -> CvodeSolver:  # fmt: skip
+    """CVODE from ``state`` over ``span``, its evaluations counted by ``budget`` as the driver counts them."""
     y0 = lumped.layout.pack(state)
     equations = lumped.equations(controls, state)
     band = lumped.bandwidths()
+
+    def counted(time: float, y: Any) -> Any:
+        budget.evaluate()
+        return equations(time, y)
+
+    def counted_into(time: float, y: Any, out: Any) -> None:
+        budget.evaluate()
+        equations.into(time, y, out)  # type: ignore[attr-defined]  # the compiled kernels' equations
+
+    callbacks = CallbackData.of(lumped._kernel_data, y0.size, controls.motor_torque, band, state.time)
+    return CvodeSolver(
+        counted, state.time, y0, state.time + span, method="BDF", rtol=settings.rtol,
+        atol=settings.absolute_tolerance(lumped.layout), jac=lumped.jacobian(controls, state), band=band,
+        into=counted_into, native=callbacks if native else None, evaluations=budget.meter if native else None,
+    )  # fmt: skip
+
+
+def test_the_drivers_meter_stops_the_c_callbacks_at_the_evaluation_the_python_callbacks_stop_at() -> None:
+    lumped, state, controls, settings = day_plant()
     spent_at = []
     for native in (False, True):
         budget = _Budget(EVALUATION_LIMIT)
-
-        def counted(time: float, y: Any, budget: _Budget = budget) -> Any:
-            budget.evaluate()
-            return equations(time, y)
-
-        def counted_into(time: float, y: Any, out: Any, budget: _Budget = budget) -> None:
-            budget.evaluate()
-            equations.into(time, y, out)  # type: ignore[attr-defined]  # the compiled kernels' equations
-
-        callbacks = CallbackData.of(lumped._kernel_data, y0.size, controls.motor_torque, band, state.time)
-        cvode = CvodeSolver(
-            counted, state.time, y0, DAY_SPAN_S, method="BDF", rtol=settings.rtol, atol=atol,
-            jac=lumped.jacobian(controls, state), band=band, into=counted_into,
-            native=callbacks if native else None, evaluations=budget.meter if native else None,
-        )  # fmt: skip
+        cvode = metered(lumped, state, controls, settings, DAY_SPAN_S, native, budget)
         with pytest.raises(_SpentError):
             cvode.advance_to(DAY_SPAN_S)
         spent_at.append(budget.evaluations)
     assert spent_at == [EVALUATION_LIMIT + 1, EVALUATION_LIMIT + 1]
+
+
+def test_a_bound_within_rounding_is_crept_over_with_the_same_evaluations_on_c_and_python_callbacks() -> None:
+    lumped, state, controls, settings = day_plant()
+    late = replace(state, time=CREEP_START_S)
+    crept = []
+    for native in (False, True):
+        budget = _Budget(EVALUATION_LIMIT)
+        cvode = metered(lumped, late, controls, settings, CREEP_SPAN_S, native, budget)
+        assert cvode.step() is None
+        crept.append((cvode.status, cvode.t, cvode.nfev, budget.evaluations, cvode.y.tobytes()))
+    assert crept[0][:4] == ("finished", CREEP_START_S + CREEP_SPAN_S, 1, 1)
+    assert crept[1] == crept[0]
 
 
 def test_cvode_out_of_steps_in_one_call_says_so_in_the_same_words_on_c_and_python_callbacks() -> None:

@@ -153,12 +153,14 @@ class CvodeSolver:
         self._meter = evaluations
         self._metered = 0
         """The callbacks' evaluations counted (by the meter, or by ``fun``'s first call)."""
+        self._first_slope: FloatArray | None = None
+        """``fun``'s first call, standing for CVODE's first evaluation (None without ``native``)."""
         self._library: NativeCvode | None = None
         self._solver: Any
         if native is not None:
             if band is None:
                 raise ValueError("CVODE's C callbacks need its band solver (a band)")
-            fun(self.t, self.y)
+            self._first_slope = fun(self.t, self.y)
             self._metered = 1
             self._library = NativeCvode(
                 native.rhs, native.jacobian, native.user_data, self.y.size, band=band,
@@ -286,7 +288,10 @@ class CvodeSolver:
 
     def _creep(self) -> None:
         """A bound within rounding of the start (below ``2 eps |t|``): one Euler step, exact to its rounding."""
-        slope = self._fun(self.t, self.y)
+        if self._native is not None and self._native.evaluations == 0 and self._first_slope is not None:
+            slope = self._first_slope  # CVODE refused before its first evaluation, which this stood for
+        else:
+            slope = self._fun(self.t, self.y)
         self.nfev += 1
         self._line = (self.t, self.y, slope)
         self._t_old, self.t = self.t, self.t_bound
