@@ -42,6 +42,9 @@ SMALL_CONTROL_S = 0.5
 RTOL, ATOL = 1e-9, 1e-7
 TORQUE_N_M = 2.0e4
 EVALUATION_LIMIT = 40
+WATCHED_SCENARIOS = ("f6_capture_shock", "f7_release_recoil", "f8_spinning_cut")
+"""Lumped scenarios with a capture, a release or a cut (the driver steps one step at a time and locates them on
+CVODE's dense output), flown on the lumped default's integrator."""
 CREEP_START_S = 1000.0
 CREEP_SPAN_S = 1e-13
 """s, a bound within 2 eps |t| of the start: CVODE refuses it (``CV_TOO_CLOSE``), the solver creeps over it."""
@@ -264,3 +267,17 @@ def test_cvode_out_of_steps_in_one_call_says_so_in_the_same_words_on_c_and_pytho
     assert messages[0][0] is not None
     assert "mxstep" in messages[0][0]
     assert messages[1] == messages[0]
+
+
+@pytest.mark.parametrize("name", WATCHED_SCENARIOS)
+def test_a_shipped_scenarios_events_on_cvode_fly_the_same_on_c_and_python_callbacks(
+    name: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    document: dict[str, Any] = load_scenario(S4.with_name(f"{name}.yaml")).model_dump()
+    document["integrator"] = {**document["integrator"], **LUMPED_INTEGRATOR_DEFAULT}
+    scenario = Scenario.model_validate(document)
+    native = flown_through_the_driver(scenario)
+    monkeypatch.delitem(NATIVE_CVODE_METHODS, "CVODE_BDF")
+    python = flown_through_the_driver(scenario)
+    assert len(python[0]) > 1
+    assert native == python
