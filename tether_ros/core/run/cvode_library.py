@@ -168,7 +168,6 @@ class NativeCvode:
         self._options = (method, rtol, atol, max_step, first_step, max_num_steps, band)
         self._matrix: int | None = None
         self._solver: int | None = None
-        self._initialised = False
 
     def state(self) -> FloatArray:
         """CVODE's state vector (a view of its own)."""
@@ -230,24 +229,11 @@ class NativeCvode:
         self._call("CVodeGetNumJacEvals", ctypes.byref(jacobians))
         return evaluations.value, jacobians.value
 
-    def counter(self, name: str) -> int:
-        """One of CVODE's counters (``CVodeGetNumSteps``, ``CVodeGetNumLinSolvSetups``, ...)."""
-        value = ctypes.c_long()
-        self._call(name, ctypes.byref(value))
-        return value.value
-
-    def last_step(self) -> float:
-        """``CVodeGetLastStep``: the size of CVODE's last step."""
-        value = _real()
-        self._call("CVodeGetLastStep", ctypes.byref(value))
-        return value.value
-
     def init_step(self, t0: float, y0: FloatArray) -> StepResult:
         """scikit-sundae's ``init_step``: the problem set up at ``t0`` and ``y0``."""
         self.state()[:] = y0
         self._setup(t0)
         check_layout(self)
-        self._initialised = True
         return StepResult(0, t0, self.state().copy(), *self._counts())
 
     def step(self, time: float, method: Literal["normal", "onestep"], tstop: float | None) -> StepResult:
