@@ -21,6 +21,7 @@ from typing import Any, Literal, Protocol
 
 import numpy as np
 
+from tether_ros.core.errors import CoreError
 from tether_ros.core.records.arrays import FloatArray
 
 LIBRARY_PARTS = ("core", "nvecserial", "sunmatrixband", "sunlinsolband", "cvode")
@@ -59,7 +60,7 @@ _ERROR_HANDLER = ctypes.CFUNCTYPE(None, ctypes.c_int, ctypes.c_char_p, ctypes.c_
 """``SUNErrHandlerFn``: line, function, file, message, code, user data, context."""
 
 
-class NativeCvodeError(RuntimeError):
+class NativeCvodeError(CoreError, RuntimeError):
     """A CVODE set-up call failed (the message names it and its flag), or the bundled libraries are missing."""
 
 
