@@ -178,13 +178,15 @@ class CvodeSolver:
     def _rhs(self, time: float, y: FloatArray, derivative: FloatArray) -> None:
         # CVODE's y is a read-only view of its own vector: the plant gets a copy it may keep.
         derivative[:] = self._fun(time, np.array(y))
-        if time != self._evaluated_at[1]:
-            self._evaluated_at = (self._evaluated_at[1], time)
-            self.tries += 1
+        self._count_try(time)
 
     def _rhs_into(self, time: float, y: FloatArray, derivative: FloatArray) -> None:
         """:meth:`_rhs` through ``into``, on CVODE's own arrays (it keeps no reference to ``y``)."""
         self._into(time, y, derivative)  # type: ignore[misc]  # set when this is CVODE's callback
+        self._count_try(time)
+
+    def _count_try(self, time: float) -> None:
+        """A new time the right-hand side is evaluated at is a try (the C callbacks keep the same books)."""
         if time != self._evaluated_at[1]:
             self._evaluated_at = (self._evaluated_at[1], time)
             self.tries += 1
